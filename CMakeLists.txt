@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because PCL's CMake config needs it when VTK leaks in.
+project(nbvsc VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(NBV_WERROR "Treat compiler warnings as errors" OFF)
+option(NBV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(NBV_BUILD_TESTS "Build the unit tests" ON)
+option(NBV_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(NbvHelpers)
+include(NbvDependencies)
+
+if(NBV_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(experiments)
+if(NBV_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(NBV_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,3 @@
+add_executable(nbv_bench_render render_bench.cc)
+target_link_libraries(nbv_bench_render PRIVATE nbv_sim benchmark::benchmark)
+nbv_set_warnings(nbv_bench_render)

@@ -1,0 +1,15 @@
+# Third-party packages, all from Debian 12 (see scripts/install-deps.sh). Each is linked PRIVATE by the
+# one module that uses it, so public headers stay std + Eigen.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(urdfdom REQUIRED)  # no version: Debian's config rejects one
+find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(mujoco 2.2 REQUIRED)
+if(NBV_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(NBV_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,5 @@
+add_subdirectory(common)
+add_subdirectory(geometry)
+add_subdirectory(config)
+add_subdirectory(perception)
+add_subdirectory(motion)

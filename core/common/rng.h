@@ -1,0 +1,39 @@
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+namespace nbv {
+
+// Stable 64-bit hash (FNV-1a) of a name, identical on every platform and build.
+std::uint64_t StableHash(std::string_view text);
+
+// Seed of a component derived from the trial seed and the component's name, so that adding a
+// random draw in one component never shifts the numbers of another.
+std::uint64_t DeriveSeed(std::uint64_t seed, std::string_view component);
+
+// Deterministic random numbers: xoshiro256** seeded through SplitMix64. The distributions are
+// written here, not taken from <random>, because the standard ones differ between libraries.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed);
+
+  std::uint64_t NextU64();
+  // Uniform in [0, 1), 53 bits.
+  double Uniform();
+  // Uniform in [lo, hi).
+  double Uniform(double lo, double hi);
+  // Uniform integer in [0, n), n > 0, without modulo bias.
+  std::uint64_t UniformIndex(std::uint64_t n);
+  // Standard normal (Marsaglia polar method), then scaled.
+  double Normal(double mean = 0.0, double stddev = 1.0);
+  // True with probability p.
+  bool Bernoulli(double p);
+
+ private:
+  std::uint64_t s_[4];
+  double spare_normal_ = 0.0;
+  bool has_spare_normal_ = false;
+};
+
+}  // namespace nbv

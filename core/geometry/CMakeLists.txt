@@ -1,0 +1,1 @@
+nbv_add_library(nbv_geometry SOURCES intrinsics.cc triangle_mesh.cc PUBLIC_DEPS nbv_common Eigen3::Eigen)

@@ -1,0 +1,7 @@
+# Outputs (PNG, PLY) and the CLI. The only code that sees every module.
+nbv_add_library(nbv_harness SOURCES image_io.cc ply_io.cc commands.cc
+  PUBLIC_DEPS nbv_common nbv_geometry nbv_config nbv_perception nbv_motion nbv_sim
+  PRIVATE_DEPS PNG::PNG)
+add_executable(nbvsc main.cc)
+target_link_libraries(nbvsc PRIVATE nbv_harness)
+nbv_set_warnings(nbvsc)

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package nbvsc needs to build, test and run. Idempotent; run as root.
+set -euo pipefail
+
+packages=(
+  cmake ninja-build pkg-config g++ make git ca-certificates
+  libmujoco-dev libosmesa6-dev libgl-dev libopengl-dev libegl-dev libqhull-dev
+  libeigen3-dev liboctomap-dev libceres-dev libompl-dev liburdfdom-dev libyaml-cpp-dev
+  libpcl-dev libnanoflann-dev libpng-dev libgtest-dev libgmock-dev libbenchmark-dev
+  clang-format
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ "${#missing[@]}" -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update
+$SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+echo "install-deps: installed ${#missing[@]} packages"

@@ -1,0 +1,19 @@
+nbv_add_test(common_test SOURCES common/rng_test.cc DEPS nbv_common)
+nbv_add_test(geometry_test SOURCES geometry/triangle_mesh_test.cc geometry/intrinsics_test.cc
+  DEPS nbv_geometry)
+nbv_add_test(config_test SOURCES config/yaml_archive_test.cc DEPS nbv_config)
+nbv_add_test(perception_test SOURCES perception/fruit_mask_test.cc perception/depth_to_cloud_test.cc
+  DEPS nbv_perception)
+nbv_add_test(motion_test SOURCES motion/robot_model_test.cc DEPS nbv_motion)
+nbv_add_test(sim_test
+  SOURCES
+    sim/plant_test.cc
+    sim/sensor_noise_test.cc
+    sim/scenario_test.cc
+    sim/render_test.cc
+  DEPS nbv_sim)
+nbv_add_test(harness_test SOURCES harness/cli_test.cc DEPS nbv_harness)
+
+# Dependency rules of DESIGN.md, checked on every test run.
+add_test(NAME lint.include_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint_includes.sh
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
