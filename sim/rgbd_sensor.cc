@@ -1,0 +1,36 @@
+#include "sim/rgbd_sensor.h"
+
+#include <cmath>
+
+#include "sim/sensor_noise.h"
+
+namespace nbv::sim {
+
+RgbdSensor::RgbdSensor(const World& world, Renderer& renderer)
+    : world_(world), renderer_(renderer), camera_(world.CameraIntrinsics()) {
+  const ScenarioConfig& c = world.scenario().config;
+  projector_ = Intrinsics::FromHorizontalFov(
+      c.camera.width, c.camera.height, c.noise.shadowing.projector_hfov_deg * M_PI / 180.0);
+}
+
+RgbdFrame RgbdSensor::Capture(const Pose& T_W_C, Rng& rng, bool with_labels) {
+  const ScenarioConfig& c = world_.scenario().config;
+  RgbdFrame frame;
+  frame.T_W_C = T_W_C;
+  frame.intrinsics = camera_;
+  RenderResult render = renderer_.Render(T_W_C, camera_);
+  frame.rgb = std::move(render.rgb);
+  frame.ideal_depth = std::move(render.depth);
+  DepthImage projector_depth;
+  if (c.noise.shadowing.enabled) {
+    const Pose T_W_P = T_W_C * Eigen::Translation3d(c.noise.shadowing.baseline_m, 0.0, 0.0);
+    projector_depth = renderer_.RenderDepth(T_W_P, projector_);
+  }
+  frame.depth = ApplySensorNoise(c.noise, camera_, projector_, frame.ideal_depth,
+                                 c.noise.shadowing.enabled ? &projector_depth : nullptr,
+                                 c.camera.min_range_m, c.camera.max_range_m, rng);
+  if (with_labels) frame.labels = renderer_.RenderLabels(T_W_C, camera_);
+  return frame;
+}
+
+}  // namespace nbv::sim

@@ -22,7 +22,7 @@ struct GaussianNoiseConfig {
 };
 
 // Each invalid (zero) pixel becomes a uniform random depth in [0, max_depth_m) with probability
-// `probability`.
+// `probability` (SPEC's "[0, 10 m]": the upper end has probability zero either way).
 struct SaltPepperNoiseConfig {
   bool enabled = true;
   double probability = 0.003;
@@ -84,11 +84,13 @@ struct NoiseConfig {
   }
 };
 
-// Sets pixels outside [min_m, max_m] (and NaN/inf) to 0.
+// Sets pixels outside [min_m, max_m], z <= 0 and NaN/inf to 0.
 void ApplyRangeLimits(double min_m, double max_m, DepthImage* depth);
 
 // Invalidates (sets to 0) the camera pixels that the projector cannot see. `projector_depth` is
-// the metric depth rendered from the projector pose with `projector` intrinsics.
+// the metric depth rendered from the projector pose with `projector` intrinsics (the caller builds
+// them from config.projector_hfov_deg, see sim/rgbd_sensor.cc). Like every stage below, does
+// nothing when disabled.
 void ApplyProjectorShadow(const ShadowingConfig& config, const Intrinsics& camera,
                           const Intrinsics& projector, const DepthImage& projector_depth,
                           DepthImage* depth);

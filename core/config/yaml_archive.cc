@@ -186,6 +186,33 @@ void YamlReader::Finish() {
   impl_->CheckUnknownKeys(impl_->stack.front());
 }
 
+std::string YamlReader::Locate(const std::string& key_path) const {
+  YAML::Node current = impl_->root;
+  YAML::Mark mark = current.Mark();
+  std::stringstream parts(key_path);
+  std::string part;
+  while (std::getline(parts, part, '.')) {
+    std::string key = part;
+    int index = -1;
+    const size_t bracket = part.find('[');
+    if (bracket != std::string::npos) {
+      key = part.substr(0, bracket);
+      index = std::atoi(part.c_str() + bracket + 1);
+    }
+    if (!current.IsMap() || !current[key].IsDefined()) break;
+    YAML::Node next = current[key];
+    mark = next.Mark();
+    current.reset(next);
+    if (index >= 0) {
+      if (!current.IsSequence() || index >= static_cast<int>(current.size())) break;
+      YAML::Node item = current[index];
+      mark = item.Mark();
+      current.reset(item);
+    }
+  }
+  return Where(impl_->file, mark.line + 1, mark.column + 1);
+}
+
 void YamlReader::Visit(std::string_view key, double* value, const Range& range) {
   const YAML::Node n = impl_->Scalar(key);
   if (n.IsDefined()) *value = impl_->ReadDouble(n, impl_->ChildPath(key), range);

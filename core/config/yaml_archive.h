@@ -28,6 +28,10 @@ class YamlReader final : public Archive {
   // Throws if a key of the document was never visited. Call after Serialize.
   void Finish();
 
+  // "file:line:column: " of a key path such as "plants[2].template" (of the deepest part of the
+  // path that exists), for errors found after loading, e.g. a referenced file that is missing.
+  std::string Locate(const std::string& key_path) const;
+
   void Visit(std::string_view key, double* value, const Range& range = {}) override;
   void Visit(std::string_view key, int* value, const Range& range = {}) override;
   void Visit(std::string_view key, std::uint64_t* value) override;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -33,6 +34,7 @@ class Image {
   std::vector<T>& values() { return data_; }
   const std::vector<T>& values() const { return data_; }
 
+  bool operator!=(const Image& other) const { return !(*this == other); }
   bool operator==(const Image& other) const {
     return width_ == other.width_ && height_ == other.height_ && channels_ == other.channels_ &&
            data_ == other.data_;

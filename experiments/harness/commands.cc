@@ -1,0 +1,343 @@
+#include "experiments/harness/commands.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <iomanip>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/common/error.h"
+#include "core/common/rng.h"
+#include "core/perception/depth_to_cloud.h"
+#include "core/perception/fruit_mask.h"
+#include "experiments/harness/image_io.h"
+#include "experiments/harness/ply_io.h"
+#include "sim/labels.h"
+#include "sim/renderer.h"
+#include "sim/rgbd_sensor.h"
+#include "sim/scenario.h"
+#include "sim/world.h"
+
+namespace nbv::harness {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Bad command-line usage: reported like bad input.
+struct UsageError : InputError {
+  using InputError::InputError;
+};
+
+// Parsed "--key value" options, with repeated --set collected in order.
+struct Options {
+  std::map<std::string, std::string> values;
+  std::vector<std::pair<std::string, std::string>> overrides;
+  std::vector<std::string> positional;
+  bool help = false;
+};
+
+Options ParseOptions(const std::vector<std::string>& args, size_t first,
+                     const std::vector<std::string>& known) {
+  Options options;
+  for (size_t i = first; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      options.help = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0) {
+      options.positional.push_back(a);
+      continue;
+    }
+    const std::string key = a.substr(2);
+    if (key != "set" && std::find(known.begin(), known.end(), key) == known.end()) {
+      throw UsageError("unknown option --" + key + " (see --help)");
+    }
+    if (i + 1 >= args.size()) throw UsageError("option --" + key + " needs a value");
+    const std::string value = args[++i];
+    if (key == "set") {
+      const size_t eq = value.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        throw UsageError("--set expects key.path=value, got '" + value + "'");
+      }
+      options.overrides.emplace_back(value.substr(0, eq), value.substr(eq + 1));
+    } else {
+      options.values[key] = value;
+    }
+  }
+  return options;
+}
+
+std::string Require(const Options& options, const std::string& key) {
+  const auto it = options.values.find(key);
+  if (it == options.values.end()) throw UsageError("missing required option --" + key);
+  return it->second;
+}
+
+std::uint64_t ParseSeed(const std::string& text) {
+  try {
+    size_t used = 0;
+    if (!text.empty() && text[0] == '-') throw std::invalid_argument("negative");
+    const unsigned long long seed = std::stoull(text, &used);
+    if (used != text.size()) throw std::invalid_argument("trailing characters");
+    return seed;
+  } catch (const std::exception&) {
+    throw UsageError("--seed expects a non-negative integer, got '" + text + "'");
+  }
+}
+
+Eigen::VectorXd ParseJoints(const std::string& text, const sim::World& world) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      size_t used = 0;
+      values.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw UsageError("--joints: '" + item + "' is not a number");
+    }
+  }
+  const motion::RobotModel& robot = world.robot();
+  if (static_cast<int>(values.size()) != robot.num_dofs()) {
+    std::string names;
+    for (int i = 0; i < robot.num_dofs(); ++i) names += (i ? ", " : "") + robot.dof_name(i);
+    throw UsageError("--joints: expected " + std::to_string(robot.num_dofs()) + " values (" +
+                     names + "), got " + std::to_string(values.size()));
+  }
+  for (int i = 0; i < robot.num_dofs(); ++i) {
+    if (values[i] < robot.lower_limit(i) || values[i] > robot.upper_limit(i)) {
+      std::ostringstream message;
+      message << "--joints: " << robot.dof_name(i) << " = " << values[i] << " is outside ["
+              << robot.lower_limit(i) << ", " << robot.upper_limit(i) << "]";
+      throw UsageError(message.str());
+    }
+  }
+  return Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+// A colour per label for segmentation.png: background black, room grey, robot blue, mount dark
+// grey, stems brown, leaves green, each fruit its own warm colour.
+RgbImage ColorizeLabels(const LabelImage& labels) {
+  RgbImage out(labels.width(), labels.height(), 3);
+  for (int v = 0; v < labels.height(); ++v) {
+    for (int u = 0; u < labels.width(); ++u) {
+      const int label = labels.at(u, v);
+      std::uint8_t c[3] = {0, 0, 0};
+      if (sim::labels::IsFruit(label)) {
+        const int id = sim::labels::FruitId(label);
+        c[0] = 255;
+        c[1] = static_cast<std::uint8_t>(40 + (id * 53) % 180);
+        c[2] = static_cast<std::uint8_t>((id * 97) % 120);
+      } else if (label == sim::labels::kRoom) {
+        c[0] = c[1] = c[2] = 90;
+      } else if (label == sim::labels::kRobot) {
+        c[0] = 40, c[1] = 90, c[2] = 200;
+      } else if (label == sim::labels::kMount) {
+        c[0] = c[1] = c[2] = 150;
+      } else if (label == sim::labels::kStem) {
+        c[0] = 140, c[1] = 100, c[2] = 40;
+      } else if (label == sim::labels::kLeaf) {
+        c[0] = 30, c[1] = 170, c[2] = 50;
+      }
+      for (int k = 0; k < 3; ++k) out.at(u, v, k) = c[k];
+    }
+  }
+  return out;
+}
+
+const char* kHelp =
+    "nbvsc - next-best-view planning benchmark for fruit mapping (NBV-SC reproduction)\n"
+    "\n"
+    "Usage: nbvsc <command> [options]\n"
+    "\n"
+    "Commands:\n"
+    "  render     render one noisy RGB-D frame from the wrist camera and an overview picture\n"
+    "  scenario   print the plants, fruits and ground-truth volumes of a scenario\n"
+    "  help       this text; `nbvsc <command> --help` for a command's options\n";
+
+const char* kRenderHelp =
+    "Usage: nbvsc render --scenario FILE [--joints q1,q2,...] [--seed N] [--set key=value]...\n"
+    "                    --out DIR\n"
+    "\n"
+    "Renders the scenario's wrist camera at the given joints (default: the scenario's home) with\n"
+    "the scenario's noise models, and writes into DIR:\n"
+    "  rgb.png           colour image\n"
+    "  depth.png         noisy depth, 16-bit millimetres (0 = invalid)\n"
+    "  fruit_mask.png    HSV fruit mask (255 = fruit)\n"
+    "  segmentation.png  ground-truth segmentation, coloured (fruits warm, leaves green)\n"
+    "  labels.png        ground-truth labels, 16 bit (0 background, 1 room, 2 robot, 3 mount,\n"
+    "                    4 stem, 5 leaf, 1000 + id for fruit id)\n"
+    "  cloud.ply         world-frame point cloud, fruit points coloured red, with a fruit flag\n"
+    "  overview.png      the whole scene from a fixed outside camera\n"
+    "Options:\n"
+    "  --scenario FILE   scenario YAML (scenarios/scenario1.yaml ...)\n"
+    "  --joints LIST     comma-separated joint values in the robot's order (mount joints first)\n"
+    "  --seed N          seed of the sensor noise (default 0)\n"
+    "  --set key=value   override a scenario key, e.g. --set noise.shadowing.enabled=false\n"
+    "  --out DIR         output directory (created)\n";
+
+const char* kScenarioHelp =
+    "Usage: nbvsc scenario FILE [--set key=value]...\n"
+    "\n"
+    "Loads the scenario, generates its plants and prints every plant and red fruit with its\n"
+    "centre, bounding-box size and exact mesh volume.\n";
+
+int RunRender(const std::vector<std::string>& args, std::ostream& out) {
+  const Options options = ParseOptions(args, 1, {"scenario", "joints", "seed", "out"});
+  if (options.help) {
+    out << kRenderHelp;
+    return 0;
+  }
+  if (!options.positional.empty()) throw UsageError("unexpected argument '" + options.positional[0] + "'");
+  const std::string scenario_path = Require(options, "scenario");
+  const std::string out_dir = Require(options, "out");
+  const std::uint64_t seed =
+      options.values.count("seed") ? ParseSeed(options.values.at("seed")) : 0;
+
+  const sim::Scenario scenario = sim::LoadScenario(scenario_path, options.overrides);
+  auto start = Clock::now();
+  const auto world = sim::World::Create(scenario);
+  const double world_ms = MillisecondsSince(start);
+  const Eigen::VectorXd q =
+      options.values.count("joints") ? ParseJoints(options.values.at("joints"), *world)
+                                     : world->HomeJoints();
+
+  std::error_code error;
+  fs::create_directories(out_dir, error);
+  if (error) throw std::runtime_error(out_dir + ": cannot create directory: " + error.message());
+
+  start = Clock::now();
+  auto renderer = sim::Renderer::Create(*world);
+  const double renderer_ms = MillisecondsSince(start);
+  renderer->SetJoints(q);
+  sim::RgbdSensor sensor(*world, *renderer);
+  Rng rng(DeriveSeed(seed, "sensor"));
+  const Pose T_W_C = world->CameraPose(q);
+  start = Clock::now();
+  const sim::RgbdFrame frame = sensor.Capture(T_W_C, rng, /*with_labels=*/true);
+  const double frame_ms = MillisecondsSince(start);
+
+  const MaskImage mask = perception::FruitMask(frame.rgb, scenario.config.fruit_mask);
+  const sim::CameraConfig& camera = scenario.config.camera;
+  PointCloud cloud = perception::DepthToCloud(frame.depth, frame.intrinsics, T_W_C,
+                                              camera.min_range_m, camera.max_range_m, &frame.rgb,
+                                              &mask);
+  // Fruit points red, the rest as seen.
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (cloud.is_fruit[i]) cloud.colors[i] = {255, 0, 0};
+  }
+  MaskImage mask_png = mask;
+  for (auto& m : mask_png.values()) m = m ? 255 : 0;
+  Image<std::uint16_t> labels16(frame.labels.width(), frame.labels.height());
+  for (size_t i = 0; i < frame.labels.size(); ++i) {
+    labels16.values()[i] = static_cast<std::uint16_t>(frame.labels.values()[i]);
+  }
+
+  const fs::path dir(out_dir);
+  WritePngRgb((dir / "rgb.png").string(), frame.rgb);
+  WritePngGray16((dir / "depth.png").string(), DepthToMillimetres(frame.depth));
+  WritePngGray8((dir / "fruit_mask.png").string(), mask_png);
+  WritePngRgb((dir / "segmentation.png").string(), ColorizeLabels(frame.labels));
+  WritePngGray16((dir / "labels.png").string(), labels16);
+  WritePly((dir / "cloud.ply").string(), cloud);
+
+  const Intrinsics overview_k = Intrinsics::FromHorizontalFov(1024, 768, 60.0 * M_PI / 180.0);
+  WritePngRgb((dir / "overview.png").string(),
+              renderer->Render(world->OverviewCameraPose(), overview_k).rgb);
+
+  size_t valid = 0, fruit_pixels = 0, fruit_points = 0;
+  for (const float z : frame.depth.values()) valid += z > 0.0f;
+  for (const auto m : mask.values()) fruit_pixels += m;
+  for (const auto f : cloud.is_fruit) fruit_points += f;
+  out << std::fixed << std::setprecision(1) << "scenario " << scenario.config.name << ": "
+      << world->plants().size() << " plants, " << world->fruits().size() << " red fruits\n"
+      << "camera at (" << std::setprecision(3) << T_W_C.translation().x() << ", "
+      << T_W_C.translation().y() << ", " << T_W_C.translation().z() << ")\n"
+      << "valid depth pixels " << valid << " of " << frame.depth.size() << ", fruit pixels "
+      << fruit_pixels << ", cloud " << cloud.size() << " points (" << fruit_points
+      << " fruit)\n"
+      << std::setprecision(1) << "timing: world " << world_ms << " ms, renderer " << renderer_ms
+      << " ms, frame (rgb+depth+projector+labels) " << frame_ms << " ms\n"
+      << "renderer: " << renderer->Description() << "\n"
+      << "wrote " << out_dir << "/{rgb,depth,fruit_mask,segmentation,labels,overview}.png, cloud.ply\n";
+  return 0;
+}
+
+int RunScenario(const std::vector<std::string>& args, std::ostream& out) {
+  const Options options = ParseOptions(args, 1, {});
+  if (options.help) {
+    out << kScenarioHelp;
+    return 0;
+  }
+  if (options.positional.size() != 1) throw UsageError("expected one scenario file (see --help)");
+  const sim::Scenario scenario = sim::LoadScenario(options.positional[0], options.overrides);
+  const auto world = sim::World::Create(scenario);
+  const sim::ScenarioConfig& c = scenario.config;
+  out << "scenario " << c.name << " (" << scenario.path << ")\n"
+      << "mount: " << (c.arm.mount == sim::MountType::kStatic ? "static" : "retractable") << ", "
+      << world->robot().num_dofs() << " joints\n"
+      << world->plants().size() << " plants, " << world->fruits().size() << " red fruits\n\n";
+  out << std::fixed;
+  for (size_t p = 0; p < world->plants().size(); ++p) {
+    const sim::Plant& plant = world->plants()[p];
+    const auto& place = c.plants[p];
+    out << "plant " << plant.name << " (template " << place.template_name << ") at "
+        << std::setprecision(3) << place.position_m.x() << ", " << place.position_m.y() << ", "
+        << place.position_m.z() << ": " << plant.leaves.size() << " leaves, "
+        << plant.stems.size() << " stem segments, " << plant.fruits.size() << " fruits\n";
+  }
+  out << "\n  id  plant                              centre_x  centre_y  centre_z   size_x  "
+         "size_y  size_z  volume_ml  samples\n";
+  double total_ml = 0.0;
+  for (const sim::Plant& plant : world->plants()) {
+    for (const sim::Fruit& f : plant.fruits) {
+      out << std::setw(4) << f.id << "  " << std::left << std::setw(32) << plant.name
+          << std::right << std::setprecision(3) << std::setw(10) << f.center_W.x() << std::setw(10)
+          << f.center_W.y() << std::setw(10) << f.center_W.z() << std::setw(9) << f.size_m.x()
+          << std::setw(8) << f.size_m.y() << std::setw(8) << f.size_m.z() << std::setprecision(1)
+          << std::setw(11) << f.volume_m3 * 1e6 << std::setw(9) << f.surface_samples_W.size()
+          << "\n";
+      total_ml += f.volume_m3 * 1e6;
+    }
+  }
+  out << "total fruit volume " << std::setprecision(1) << total_ml << " ml\n";
+  return 0;
+}
+
+}  // namespace
+
+int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
+    out << kHelp;
+    return args.empty() ? 2 : 0;
+  }
+  const std::map<std::string, std::function<int(const std::vector<std::string>&, std::ostream&)>>
+      commands = {{"render", RunRender}, {"scenario", RunScenario}};
+  const auto command = commands.find(args[0]);
+  if (command == commands.end()) {
+    err << "nbvsc: unknown command '" << args[0] << "'\n\n" << kHelp;
+    return 2;
+  }
+  try {
+    return command->second(args, out);
+  } catch (const InputError& e) {
+    err << "nbvsc " << args[0] << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    err << "nbvsc " << args[0] << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace nbv::harness

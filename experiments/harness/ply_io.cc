@@ -1,0 +1,76 @@
+#include "experiments/harness/ply_io.h"
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/common/check.h"
+#include "experiments/harness/image_io.h"
+
+namespace nbv::harness {
+
+void WritePly(const std::string& path, const PointCloud& cloud) {
+  const bool has_color = !cloud.colors.empty();
+  const bool has_fruit = !cloud.is_fruit.empty();
+  NBV_CHECK(!has_color || cloud.colors.size() == cloud.size());
+  NBV_CHECK(!has_fruit || cloud.is_fruit.size() == cloud.size());
+  const std::string temporary = TemporaryPathFor(path);
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    if (!out) throw std::runtime_error(path + ": cannot open for writing");
+    out << "ply\nformat binary_little_endian 1.0\ncomment nbvsc point cloud, world frame, metres\n"
+        << "element vertex " << cloud.size() << "\n"
+        << "property float x\nproperty float y\nproperty float z\n";
+    if (has_color) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    if (has_fruit) out << "property uchar fruit\n";
+    out << "end_header\n";
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      const float xyz[3] = {static_cast<float>(cloud.points[i].x()),
+                            static_cast<float>(cloud.points[i].y()),
+                            static_cast<float>(cloud.points[i].z())};
+      out.write(reinterpret_cast<const char*>(xyz), sizeof(xyz));
+      if (has_color) out.write(reinterpret_cast<const char*>(cloud.colors[i].data()), 3);
+      if (has_fruit) out.write(reinterpret_cast<const char*>(&cloud.is_fruit[i]), 1);
+    }
+    if (!out) throw std::runtime_error(path + ": write failed");
+  }
+  CommitFile(temporary, path);
+}
+
+PointCloud ReadPly(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::string line;
+  size_t count = 0;
+  bool has_color = false, has_fruit = false;
+  while (std::getline(in, line) && line != "end_header") {
+    std::istringstream words(line);
+    std::string a, b, c;
+    words >> a >> b >> c;
+    if (a == "element" && b == "vertex") count = std::stoul(c);
+    if (a == "property" && c == "red") has_color = true;
+    if (a == "property" && c == "fruit") has_fruit = true;
+  }
+  PointCloud cloud;
+  for (size_t i = 0; i < count; ++i) {
+    float xyz[3];
+    in.read(reinterpret_cast<char*>(xyz), sizeof(xyz));
+    cloud.points.emplace_back(xyz[0], xyz[1], xyz[2]);
+    if (has_color) {
+      Eigen::Matrix<std::uint8_t, 3, 1> rgb;
+      in.read(reinterpret_cast<char*>(rgb.data()), 3);
+      cloud.colors.push_back(rgb);
+    }
+    if (has_fruit) {
+      std::uint8_t f = 0;
+      in.read(reinterpret_cast<char*>(&f), 1);
+      cloud.is_fruit.push_back(f);
+    }
+  }
+  if (!in) throw std::runtime_error(path + ": truncated PLY");
+  return cloud;
+}
+
+}  // namespace nbv::harness

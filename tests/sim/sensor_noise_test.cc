@@ -1,0 +1,483 @@
+#include "sim/sensor_noise.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace nbv::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// The baseline camera of SPEC section 2: 640x480, 80 degrees horizontal (fx = fy ~ 381.4 px).
+Intrinsics Camera() { return Intrinsics::FromHorizontalFov(640, 480, 80.0 * kPi / 180.0); }
+// The default projector: the same image size, 90 degrees horizontal.
+Intrinsics Projector() { return Intrinsics::FromHorizontalFov(640, 480, 90.0 * kPi / 180.0); }
+
+struct Moments {
+  double mean = 0.0;
+  double stddev = 0.0;
+  int count = 0;
+};
+
+// Mean and standard deviation of the valid (non-zero) pixels.
+Moments MeasureValid(const DepthImage& depth) {
+  Moments m;
+  double sum = 0.0;
+  double sum_sq = 0.0;
+  for (const float z : depth.values()) {
+    if (z == 0.0f) continue;
+    sum += z;
+    sum_sq += static_cast<double>(z) * z;
+    ++m.count;
+  }
+  if (m.count == 0) return m;
+  m.mean = sum / m.count;
+  m.stddev = std::sqrt(std::max(0.0, sum_sq / m.count - m.mean * m.mean));
+  return m;
+}
+
+// RecordProperty would truncate a double to an integer; write it out in full.
+std::string Format(double x) {
+  std::ostringstream out;
+  out.precision(6);
+  out << x;
+  return out.str();
+}
+
+bool AllFinite(const DepthImage& depth) {
+  for (const float z : depth.values()) {
+    if (!std::isfinite(z)) return false;
+  }
+  return true;
+}
+
+int CountZeros(const DepthImage& depth) {
+  int n = 0;
+  for (const float z : depth.values()) n += z == 0.0f ? 1 : 0;
+  return n;
+}
+
+GaussianNoiseConfig GaussianOnly() { return GaussianNoiseConfig{}; }
+
+NoiseConfig AllOff() {
+  NoiseConfig config;
+  config.gaussian.enabled = false;
+  config.salt_pepper.enabled = false;
+  config.shadowing.enabled = false;
+  config.blur.enabled = false;
+  return config;
+}
+
+NoiseConfig AllOn() {
+  NoiseConfig config;
+  config.gaussian.enabled = true;
+  config.salt_pepper.enabled = true;
+  config.shadowing.enabled = true;
+  config.blur.enabled = true;
+  return config;
+}
+
+// A fronto-parallel wall at `z_far` with, for camera-frame x >= edge_x_m, a near plane at `z_near`
+// (both span all y). Ray-cast exactly from a viewpoint at (origin_x_m, 0, 0) with the camera's
+// orientation: this is the depth a renderer would give the camera (origin 0) or the projector
+// (origin = baseline).
+DepthImage StepScene(const Intrinsics& k, double origin_x_m, double edge_x_m, double z_near,
+                     double z_far) {
+  DepthImage depth(k.width, k.height);
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const Eigen::Vector3d ray = k.Unproject(u, v);
+      const double x_at_near = origin_x_m + ray.x() * z_near;
+      depth.at(u, v) = static_cast<float>(x_at_near >= edge_x_m ? z_near : z_far);
+    }
+  }
+  return depth;
+}
+
+// Shadowed wall pixels in row v: wall depth in the ideal image, 0 after the shadow.
+int ShadowedWallPixelsInRow(const DepthImage& ideal, const DepthImage& shadowed, int v,
+                            float z_far) {
+  int n = 0;
+  for (int u = 0; u < ideal.width(); ++u) {
+    if (ideal.at(u, v) == z_far && shadowed.at(u, v) == 0.0f) ++n;
+  }
+  return n;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Gaussian noise
+
+TEST(GaussianNoiseTest, SigmaMatchesModelAtOneMetre) {
+  const GaussianNoiseConfig config = GaussianOnly();
+  DepthImage depth(640, 480, 1, 1.0f);
+  Rng rng(1);
+  ApplyGaussianNoise(config, rng, &depth);
+  const Moments m = MeasureValid(depth);
+  const double expected = std::hypot(1.0 * config.relative_sigma, config.absolute_sigma_m);
+  ASSERT_EQ(m.count, 640 * 480) << "Gaussian noise must not invalidate pixels at 1 m";
+  RecordProperty("sigma_m", Format(m.stddev));
+  EXPECT_NEAR(m.stddev, expected, 0.1 * expected)
+      << "measured sigma " << m.stddev << " m vs sqrt((z*rel)^2 + abs^2) = " << expected << " m";
+}
+
+TEST(GaussianNoiseTest, SigmaMatchesModelAtTwoMetres) {
+  const GaussianNoiseConfig config = GaussianOnly();
+  DepthImage depth(640, 480, 1, 2.0f);
+  Rng rng(2);
+  ApplyGaussianNoise(config, rng, &depth);
+  const Moments m = MeasureValid(depth);
+  const double expected = std::hypot(2.0 * config.relative_sigma, config.absolute_sigma_m);
+  RecordProperty("sigma_m", Format(m.stddev));
+  EXPECT_NEAR(m.stddev, expected, 0.1 * expected)
+      << "measured sigma " << m.stddev << " m vs sqrt((z*rel)^2 + abs^2) = " << expected << " m";
+}
+
+// sigma(z)^2 = (rel z)^2 + abs^2: two depths give both parts.
+TEST(GaussianNoiseTest, RelativeAndAbsolutePartsSeparateWithTwoDepths) {
+  GaussianNoiseConfig config = GaussianOnly();
+  config.relative_sigma = 0.003;
+  config.absolute_sigma_m = 0.002;  // comparable to the relative part, so both are measurable
+  DepthImage near(640, 480, 1, 1.0f);
+  DepthImage far(640, 480, 1, 2.0f);
+  Rng rng(3);
+  ApplyGaussianNoise(config, rng, &near);
+  ApplyGaussianNoise(config, rng, &far);
+  const double var_near = std::pow(MeasureValid(near).stddev, 2);
+  const double var_far = std::pow(MeasureValid(far).stddev, 2);
+  const double rel = std::sqrt((var_far - var_near) / (4.0 - 1.0));
+  const double abs = std::sqrt(var_near - rel * rel);
+  RecordProperty("relative_sigma", Format(rel));
+  RecordProperty("absolute_sigma_m", Format(abs));
+  EXPECT_NEAR(rel, config.relative_sigma, 0.1 * config.relative_sigma)
+      << "relative sigma recovered from the 1 m and 2 m images";
+  EXPECT_NEAR(abs, config.absolute_sigma_m, 0.1 * config.absolute_sigma_m)
+      << "absolute sigma recovered from the 1 m and 2 m images";
+}
+
+TEST(GaussianNoiseTest, MeanIsUnbiased) {
+  const GaussianNoiseConfig config = GaussianOnly();
+  DepthImage depth(640, 480, 1, 1.5f);
+  Rng rng(4);
+  ApplyGaussianNoise(config, rng, &depth);
+  const Moments m = MeasureValid(depth);
+  const double sigma = std::hypot(1.5 * config.relative_sigma, config.absolute_sigma_m);
+  const double standard_error = sigma / std::sqrt(static_cast<double>(m.count));
+  RecordProperty("mean_error_m", Format(m.mean - 1.5));
+  EXPECT_NEAR(m.mean, 1.5, 5.0 * standard_error)
+      << "mean of the noisy depth should stay at the true 1.5 m (5 standard errors)";
+}
+
+TEST(GaussianNoiseTest, InvalidPixelsStayInvalid) {
+  DepthImage depth(64, 48, 1, 0.0f);
+  Rng rng(5);
+  ApplyGaussianNoise(GaussianOnly(), rng, &depth);
+  EXPECT_EQ(CountZeros(depth), 64 * 48) << "Gaussian noise acts on valid pixels only";
+}
+
+TEST(GaussianNoiseTest, NonFiniteInputBecomesInvalid) {
+  DepthImage depth(4, 1, 1, 1.0f);
+  depth.at(0, 0) = kNaN;
+  depth.at(1, 0) = kInf;
+  depth.at(2, 0) = -kInf;
+  Rng rng(6);
+  ApplyGaussianNoise(GaussianOnly(), rng, &depth);
+  EXPECT_EQ(depth.at(0, 0), 0.0f) << "NaN in, 0 out";
+  EXPECT_EQ(depth.at(1, 0), 0.0f) << "+inf in, 0 out";
+  EXPECT_EQ(depth.at(2, 0), 0.0f) << "-inf in, 0 out";
+  EXPECT_GT(depth.at(3, 0), 0.9f) << "a valid pixel stays valid";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Salt and pepper
+
+TEST(SaltPepperNoiseTest, RateOnInvalidPixelsMatchesProbability) {
+  const SaltPepperNoiseConfig config;  // probability 0.003, values in [0, 10)
+  DepthImage depth(640, 480, 1, 0.0f);
+  Rng rng(7);
+  ApplySaltPepperNoise(config, rng, &depth);
+  const int n = static_cast<int>(depth.size());
+  const double rate = static_cast<double>(n - CountZeros(depth)) / n;
+  RecordProperty("rate", Format(rate));
+  EXPECT_NEAR(rate, config.probability, 0.2 * config.probability)
+      << "fraction of invalid pixels turned into salt";
+}
+
+TEST(SaltPepperNoiseTest, ValuesLieInZeroToMaxDepth) {
+  SaltPepperNoiseConfig config;
+  config.probability = 0.5;  // many samples in a small image
+  DepthImage depth(200, 100, 1, 0.0f);
+  Rng rng(8);
+  ApplySaltPepperNoise(config, rng, &depth);
+  float lo = std::numeric_limits<float>::max();
+  float hi = 0.0f;
+  for (const float z : depth.values()) {
+    ASSERT_GE(z, 0.0f);
+    ASSERT_LT(z, static_cast<float>(config.max_depth_m)) << "salt must be < max_depth_m";
+    if (z == 0.0f) continue;
+    lo = std::min(lo, z);
+    hi = std::max(hi, z);
+  }
+  EXPECT_LT(lo, 0.1f) << "uniform over [0, 10): the smallest of ~10^4 draws is near 0";
+  EXPECT_GT(hi, 9.9f) << "uniform over [0, 10): the largest of ~10^4 draws is near 10";
+}
+
+TEST(SaltPepperNoiseTest, ValidPixelsUntouched) {
+  SaltPepperNoiseConfig config;
+  config.probability = 1.0;
+  DepthImage depth(64, 48, 1, 1.25f);
+  const DepthImage before = depth;
+  Rng rng(9);
+  ApplySaltPepperNoise(config, rng, &depth);
+  EXPECT_EQ(depth, before) << "salt and pepper may only replace invalid (zero) pixels";
+}
+
+TEST(SaltPepperNoiseTest, NonFiniteInputCountsAsInvalid) {
+  SaltPepperNoiseConfig config;
+  config.probability = 0.0;
+  DepthImage depth(3, 1, 1, kNaN);
+  depth.at(1, 0) = kInf;
+  Rng rng(10);
+  ApplySaltPepperNoise(config, rng, &depth);
+  EXPECT_EQ(CountZeros(depth), 3) << "NaN/inf are invalid pixels and come out as 0";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Projector shadow
+
+// The projector at +b sees past the near plane's left edge (x = 0) onto less of the wall than the
+// camera does: the wall band just left of the edge is lit by nobody. Its width in pixels is
+// f * b * (1 / z_near - 1 / z_far).
+TEST(ProjectorShadowTest, StepCastsBandOfAnalyticWidth) {
+  const Intrinsics camera = Camera();
+  const Intrinsics projector = Projector();
+  ShadowingConfig config;  // b = 0.05 m
+  const double z_near = 0.5;
+  const double z_far = 1.0;
+  const double edge_x = 0.013;  // off the pixel grid, so no ray grazes the edge exactly
+  const DepthImage ideal = StepScene(camera, 0.0, edge_x, z_near, z_far);
+  const DepthImage projector_depth = StepScene(projector, config.baseline_m, edge_x, z_near, z_far);
+  DepthImage depth = ideal;
+  ApplyProjectorShadow(config, camera, projector, projector_depth, &depth);
+
+  const double analytic_px = camera.fx * config.baseline_m * (1.0 / z_near - 1.0 / z_far);
+  for (const int v : {0, camera.height / 2, camera.height - 1}) {
+    const int band = ShadowedWallPixelsInRow(ideal, depth, v, static_cast<float>(z_far));
+    RecordProperty("band_px_row_" + std::to_string(v), band);
+    EXPECT_NEAR(band, analytic_px, 2.0)
+        << "row " << v << ": " << band
+        << " wall pixels shadowed, analytic f*b*(1/zn - 1/zf) = " << analytic_px << " px";
+  }
+}
+
+TEST(ProjectorShadowTest, BandLiesNextToTheNearEdgeOnTheWallSide) {
+  const Intrinsics camera = Camera();
+  const Intrinsics projector = Projector();
+  ShadowingConfig config;
+  const double edge_x = 0.013;
+  const DepthImage ideal = StepScene(camera, 0.0, edge_x, 0.5, 1.0);
+  const DepthImage projector_depth = StepScene(projector, config.baseline_m, edge_x, 0.5, 1.0);
+  DepthImage depth = ideal;
+  ApplyProjectorShadow(config, camera, projector, projector_depth, &depth);
+
+  const int v = camera.height / 2;
+  int first_near = 0;
+  while (ideal.at(first_near, v) != 0.5f) ++first_near;
+  const double analytic_px = camera.fx * config.baseline_m * (1.0 / 0.5 - 1.0 / 1.0);
+  const int band_start = first_near - static_cast<int>(std::round(analytic_px));
+  for (int u = 0; u < camera.width; ++u) {
+    const bool shadowed = depth.at(u, v) == 0.0f;
+    if (u >= first_near) {
+      EXPECT_FALSE(shadowed) << "pixel " << u << " on the near plane is lit";
+    } else if (u < band_start - 2) {
+      EXPECT_FALSE(shadowed) << "wall pixel " << u << " far from the edge is lit";
+    } else if (u >= band_start + 2) {
+      EXPECT_TRUE(shadowed) << "wall pixel " << u << " just left of the edge (" << first_near
+                            << ") is in the projector's shadow";
+    }
+  }
+}
+
+TEST(ProjectorShadowTest, FlatWallHasNoShadow) {
+  const Intrinsics camera = Camera();
+  const Intrinsics projector = Projector();
+  const ShadowingConfig config;
+  DepthImage depth(camera.width, camera.height, 1, 1.0f);
+  const DepthImage projector_depth(projector.width, projector.height, 1, 1.0f);
+  ApplyProjectorShadow(config, camera, projector, projector_depth, &depth);
+  EXPECT_EQ(CountZeros(depth), 0)
+      << "a fronto-parallel wall seen by a wider projector is lit everywhere";
+}
+
+// With the camera's own field of view, the projector at +b misses the leftmost f * b / z columns.
+TEST(ProjectorShadowTest, OutsideProjectorImageIsShadowed) {
+  const Intrinsics camera = Camera();
+  const ShadowingConfig config;
+  const double z = 1.0;
+  DepthImage depth(camera.width, camera.height, 1, static_cast<float>(z));
+  const DepthImage projector_depth(camera.width, camera.height, 1, static_cast<float>(z));
+  ApplyProjectorShadow(config, camera, camera, projector_depth, &depth);
+  const double analytic_px = camera.fx * config.baseline_m / z;
+  const int v = camera.height / 2;
+  int shadowed = 0;
+  for (int u = 0; u < camera.width; ++u) shadowed += depth.at(u, v) == 0.0f ? 1 : 0;
+  RecordProperty("outside_px", shadowed);
+  EXPECT_NEAR(shadowed, analytic_px, 1.0) << "columns outside the projector image, analytic f*b/z";
+  EXPECT_EQ(depth.at(0, v), 0.0f) << "the leftmost column is outside the projector image";
+  EXPECT_NE(depth.at(camera.width - 1, v), 0.0f) << "the rightmost column is inside it";
+}
+
+TEST(ProjectorShadowTest, DisabledLeavesDepthUntouched) {
+  const Intrinsics camera = Camera();
+  ShadowingConfig config;
+  config.enabled = false;
+  const DepthImage ideal = StepScene(camera, 0.0, 0.013, 0.5, 1.0);
+  DepthImage depth = ideal;
+  ApplyProjectorShadow(config, camera, camera, DepthImage(), &depth);
+  EXPECT_EQ(depth, ideal);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Blur
+
+BlurConfig BlurOn() {
+  BlurConfig config;
+  config.enabled = true;
+  return config;
+}
+
+TEST(BlurTest, ConstantImageStaysConstant) {
+  DepthImage depth(64, 48, 1, 1.7f);
+  ApplyBlur(BlurOn(), &depth);
+  for (const float z : depth.values()) {
+    ASSERT_NEAR(z, 1.7f, 1e-6f) << "a blur with normalised weights keeps a constant depth";
+  }
+}
+
+// A symmetric kernel reproduces a linear ramp away from the border.
+TEST(BlurTest, InteriorOfLinearRampIsUnchanged) {
+  DepthImage depth(32, 24);
+  for (int v = 0; v < 24; ++v) {
+    for (int u = 0; u < 32; ++u) depth.at(u, v) = 1.0f + 0.01f * u + 0.02f * v;
+  }
+  const DepthImage before = depth;
+  ApplyBlur(BlurOn(), &depth);
+  for (int v = 1; v < 23; ++v) {
+    for (int u = 1; u < 31; ++u) {
+      ASSERT_NEAR(depth.at(u, v), before.at(u, v), 1e-5f) << "pixel (" << u << ", " << v << ")";
+    }
+  }
+}
+
+TEST(BlurTest, InvalidPixelsStayInvalidAndDoNotPullValidOnes) {
+  DepthImage depth(16, 16, 1, 2.0f);
+  for (int v = 0; v < 16; ++v) {
+    for (int u = 0; u < 16; ++u) {
+      if ((u + v) % 3 == 0) depth.at(u, v) = 0.0f;
+    }
+  }
+  depth.at(5, 5) = kNaN;
+  const DepthImage before = depth;
+  ApplyBlur(BlurOn(), &depth);
+  for (int v = 0; v < 16; ++v) {
+    for (int u = 0; u < 16; ++u) {
+      const float was = before.at(u, v);
+      if (was == 2.0f) {
+        ASSERT_NEAR(depth.at(u, v), 2.0f, 1e-6f)
+            << "valid pixel (" << u << ", " << v << ") averaged with an invalid neighbour";
+      } else {
+        ASSERT_EQ(depth.at(u, v), 0.0f) << "invalid pixel (" << u << ", " << v << ") must stay 0";
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Range limits
+
+TEST(RangeLimitsTest, KeepsClosedIntervalAndZeroesTheRest) {
+  DepthImage depth(8, 1);
+  const float in[8] = {0.1f, 0.15f, 1.0f, 3.0f, 3.1f, kNaN, kInf, -1.0f};
+  for (int u = 0; u < 8; ++u) depth.at(u, 0) = in[u];
+  ApplyRangeLimits(0.15, 3.0, &depth);
+  const float expected[8] = {0.0f, 0.15f, 1.0f, 3.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+  for (int u = 0; u < 8; ++u) {
+    EXPECT_EQ(depth.at(u, 0), expected[u]) << "input " << in[u] << " with range [0.15, 3.0]";
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The whole sensor model
+
+TEST(SensorNoiseTest, EverythingOffEqualsRangeLimitedInput) {
+  const Intrinsics camera = Camera();
+  DepthImage ideal = StepScene(camera, 0.0, 0.013, 0.5, 4.0);  // wall beyond max range
+  ideal.at(3, 3) = 0.05f;                                      // below min range
+  ideal.at(4, 4) = kNaN;
+  Rng rng(11);
+  const DepthImage out = ApplySensorNoise(AllOff(), camera, camera, ideal, nullptr, 0.15, 3.0, rng);
+  DepthImage expected = ideal;
+  ApplyRangeLimits(0.15, 3.0, &expected);
+  EXPECT_EQ(out, expected);
+}
+
+TEST(SensorNoiseTest, SameSeedSameImageDifferentSeedDifferentImage) {
+  const Intrinsics camera = Camera();
+  const Intrinsics projector = Projector();
+  const NoiseConfig config = AllOn();
+  const DepthImage ideal = StepScene(camera, 0.0, 0.013, 0.5, 3.5);
+  const DepthImage projector_depth =
+      StepScene(projector, config.shadowing.baseline_m, 0.013, 0.5, 3.5);
+  Rng a(42), b(42), c(43);
+  const DepthImage out_a =
+      ApplySensorNoise(config, camera, projector, ideal, &projector_depth, 0.15, 3.0, a);
+  const DepthImage out_b =
+      ApplySensorNoise(config, camera, projector, ideal, &projector_depth, 0.15, 3.0, b);
+  const DepthImage out_c =
+      ApplySensorNoise(config, camera, projector, ideal, &projector_depth, 0.15, 3.0, c);
+  EXPECT_EQ(out_a, out_b) << "the same seed must give the same noisy image";
+  EXPECT_FALSE(out_a == out_c) << "a different seed must give a different noisy image";
+}
+
+TEST(SensorNoiseTest, NonFiniteInputNeverGivesNonFiniteOutput) {
+  const Intrinsics camera = Camera();
+  const Intrinsics projector = Projector();
+  const NoiseConfig config = AllOn();
+  DepthImage ideal(camera.width, camera.height, 1, 1.0f);
+  DepthImage projector_depth(projector.width, projector.height, 1, 1.0f);
+  for (int v = 0; v < camera.height; v += 7) {
+    for (int u = 0; u < camera.width; u += 5) {
+      ideal.at(u, v) = (u + v) % 2 == 0 ? kNaN : ((u / 5) % 2 == 0 ? kInf : -kInf);
+      projector_depth.at(u, v) = (u + v) % 3 == 0 ? kNaN : kInf;
+    }
+  }
+  Rng rng(12);
+  const DepthImage out =
+      ApplySensorNoise(config, camera, projector, ideal, &projector_depth, 0.15, 3.0, rng);
+  EXPECT_TRUE(AllFinite(out)) << "NaN/inf in the ideal or projector depth leaked into the output";
+  EXPECT_GT(out.size() - CountZeros(out), out.size() / 2) << "most of the wall should survive";
+}
+
+TEST(SensorNoiseTest, NoiseStaysInsideRangeExceptSalt) {
+  const Intrinsics camera = Camera();
+  NoiseConfig config = AllOff();
+  config.gaussian.enabled = true;
+  config.gaussian.relative_sigma = 0.1;  // the largest allowed: pushes many pixels past 3 m
+  DepthImage ideal(camera.width, camera.height, 1, 2.9f);
+  Rng rng(13);
+  const DepthImage out = ApplySensorNoise(config, camera, camera, ideal, nullptr, 0.15, 3.0, rng);
+  int cut = 0;
+  for (const float z : out.values()) {
+    ASSERT_TRUE(z == 0.0f || (z >= 0.15f && z <= 3.0f)) << z << " m is outside [0.15, 3.0]";
+    cut += z == 0.0f ? 1 : 0;
+  }
+  EXPECT_GT(cut, 0) << "noise past the maximum range must be cut";
+}
+
+}  // namespace
+}  // namespace nbv::sim

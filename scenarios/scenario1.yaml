@@ -1,0 +1,29 @@
+# Scenario 1 of the paper (baseline world14_hc): a static UR5e upright on a 0.82 m pole, arm base
+# at (0, 0, 0.86); four plants on the +y side, two with 7 fruits each and two without: 14 red fruits.
+# Plant positions from ../shared/reference (scenario_fruits.csv and baselines.md section 1.3).
+name: scenario1
+plant_seed: 1
+arm:
+  mount: static
+  mount_urdf: ur5e/static_mount.urdf
+  # (-pi/4, 0, pi/4, -pi/4, -pi/4, 0), the baseline's home
+  home_joints: [-0.7853981633974483, 0.0, 0.7853981633974483, -0.7853981633974483, -0.7853981633974483, 0.0]
+camera:
+  width: 640
+  height: 480
+  hfov_deg: 80.0
+  min_range_m: 0.15
+  max_range_m: 3.0
+noise:
+  gaussian: {enabled: true, relative_sigma: 0.003, absolute_sigma_m: 0.001}
+  salt_pepper: {enabled: true, probability: 0.003, max_depth_m: 10.0}
+  shadowing: {enabled: true, baseline_m: 0.05, projector_hfov_deg: 90.0}
+  blur: {enabled: false, sigma_px: 0.5}
+workspace:
+  min_m: [-0.97, -0.97, 0.01]
+  max_m: [0.97, 0.97, 1.91]
+plants:
+  - {name: capsicum_plant_6, template: capsicum_6, position_m: [0.233, 0.551, 0.081]}
+  - {name: capsicum_plant_6_0, template: capsicum_6, position_m: [-0.296, 0.568, -0.047]}
+  - {name: capsicum_plant_6_no_fruits, template: capsicum_2, position_m: [0.606, 0.626, -0.072]}
+  - {name: capsicum_plant_6_no_fruits_0, template: capsicum_1, position_m: [0.798, 0.257, -0.180]}

@@ -1,0 +1,35 @@
+# Scenario 3 of the paper (baseline world22): the retractable gantry arm over 12 plants in two rows
+# x = +-0.75, y in {+-0.25, +-0.75, +-1.25}, 0-8 fruits each: 54 red fruits.
+name: scenario3
+plant_seed: 3
+arm:
+  mount: retractable
+  mount_urdf: ur5e/retractable_mount.urdf
+  home_joints: [-0.8, -0.2, 0.0, 0.0, 0.0, 0.0, 1.5707963267948966, -1.5707963267948966, 0.0]
+camera:
+  width: 640
+  height: 480
+  hfov_deg: 80.0
+  min_range_m: 0.15
+  max_range_m: 3.0
+noise:
+  gaussian: {enabled: true, relative_sigma: 0.003, absolute_sigma_m: 0.001}
+  salt_pepper: {enabled: true, probability: 0.003, max_depth_m: 10.0}
+  shadowing: {enabled: true, baseline_m: 0.05, projector_hfov_deg: 90.0}
+  blur: {enabled: false, sigma_px: 0.5}
+workspace:
+  min_m: [-1.95, -1.65, 0.35]
+  max_m: [1.75, 1.85, 2.45]
+plants:
+  - {name: capsicum_plant_6_5, template: capsicum_6, position_m: [-0.75, 1.25, 0.05]}
+  - {name: capsicum_plant_5, template: capsicum_5, position_m: [-0.75, 0.75, 0.0]}
+  - {name: capsicum_plant_7, template: capsicum_7, position_m: [-0.75, 0.25, 0.0]}
+  - {name: capsicum_plant_8, template: capsicum_8, position_m: [-0.75, -0.25, 0.0]}
+  - {name: capsicum_plant_9, template: capsicum_9, position_m: [-0.75, -0.75, 0.0]}
+  - {name: capsicum_plant_4, template: capsicum_4, position_m: [-0.75, -1.25, 0.0]}
+  - {name: capsicum_plant_3, template: capsicum_3, position_m: [0.75, 1.25, 0.0]}
+  - {name: capsicum_plant_2, template: capsicum_2, position_m: [0.75, 0.75, 0.0]}
+  - {name: capsicum_plant_6, template: capsicum_6, position_m: [0.75, 0.25, 0.0]}
+  - {name: capsicum_plant_7_0, template: capsicum_7, position_m: [0.75, -0.25, 0.0]}
+  - {name: capsicum_plant_1, template: capsicum_1, position_m: [0.75, -0.75, 0.0]}
+  - {name: capsicum_plant_5_0, template: capsicum_5, position_m: [0.75, -1.25, 0.0]}
