@@ -11,7 +11,7 @@ nbv_add_test(sim_test
     sim/sensor_noise_test.cc
     sim/scenario_test.cc
     sim/render_test.cc
-  DEPS nbv_sim)
+  DEPS nbv_sim mujoco::mujoco)
 nbv_add_test(harness_test SOURCES harness/cli_test.cc DEPS nbv_harness)
 
 # Dependency rules of DESIGN.md, checked on every test run.

@@ -59,15 +59,22 @@ struct YamlReader::Impl {
   std::string file;
   YAML::Node root;
   std::vector<Frame> stack;
+  std::vector<std::string> override_paths;  // values set by --set have no place in the file
 
   std::string ChildPath(std::string_view key) const {
     const std::string& base = stack.back().path;
     return base.empty() ? std::string(key) : base + "." + std::string(key);
   }
 
+  // `message` starts with the key path of the offending value.
   [[noreturn]] void Fail(const YAML::Node& at, const std::string& message) const {
     const YAML::Mark mark = at.Mark();
-    if (mark.line < 0) throw InputError(Where(file + " (--set)") + message);
+    for (const auto& path : override_paths) {
+      if (message.compare(0, path.size(), path) == 0) {
+        throw InputError(Where(file + " (--set)") + message);
+      }
+    }
+    if (mark.line < 0) throw InputError(Where(file) + message);
     throw InputError(Where(file, mark.line + 1, mark.column + 1) + message);
   }
 
@@ -107,6 +114,7 @@ struct YamlReader::Impl {
     for (const auto& entry : frame.node) {
       const std::string key = entry.first.as<std::string>();
       if (frame.known.count(key) != 0) continue;
+      // Hint: the known key with the fewest edits (at most 3), or one that extends the typed key.
       std::string hint;
       size_t best = 4;
       for (const auto& k : frame.known) {
@@ -115,6 +123,9 @@ struct YamlReader::Impl {
           best = d;
           hint = k;
         }
+      }
+      for (const auto& k : frame.known) {
+        if (hint.empty() && key.size() >= 3 && k.compare(0, key.size(), key) == 0) hint = k;
       }
       const std::string path = frame.path.empty() ? key : frame.path + "." + key;
       Fail(entry.first,
@@ -179,6 +190,7 @@ void YamlReader::Override(const std::string& key_path, const std::string& value_
     current.reset(next);
   }
   current[keys.back()] = value;
+  impl_->override_paths.push_back(key_path);
 }
 
 void YamlReader::Finish() {

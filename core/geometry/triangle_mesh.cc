@@ -5,6 +5,8 @@
 #include <map>
 #include <utility>
 
+#include <Eigen/Geometry>
+
 #include "core/common/check.h"
 
 namespace nbv {

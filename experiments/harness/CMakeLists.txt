@@ -4,4 +4,6 @@ nbv_add_library(nbv_harness SOURCES image_io.cc ply_io.cc commands.cc
   PRIVATE_DEPS PNG::PNG)
 add_executable(nbvsc main.cc)
 target_link_libraries(nbvsc PRIVATE nbv_harness)
+# build/<preset>/nbvsc, the path the README gives.
+set_target_properties(nbvsc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 nbv_set_warnings(nbvsc)

@@ -7,7 +7,9 @@
      base_link is DH frame 0 (UR's controller "base" frame); a mount attaches it at its "arm_mount".
      Collision primitives follow the measured link radii (0.06 shoulder/upper arm/elbow, 0.04-0.045
      forearm/wrists); visuals are the same primitives, coloured.
-     camera_optical: 2 cm off tool0 along tool z, optical convention (z forward, x right, y down). -->
+     camera_optical: 2 cm off tool0 along tool z, optical convention (z forward, x right, y down),
+     rolled 180 deg about z from tool0 as in the baseline's camera_link/camera_depth_frame chain
+     (optical x = -tool x, y = -tool y, z = tool z). -->
 <robot name="ur5e">
   <material name="ur_grey"><color rgba="0.72 0.72 0.74 1"/></material>
   <material name="ur_blue"><color rgba="0.16 0.24 0.38 1"/></material>
@@ -110,7 +112,7 @@
   <joint name="camera_optical_joint" type="fixed">
     <parent link="camera_link"/>
     <child link="camera_optical"/>
-    <origin xyz="0 0 0.02" rpy="0 0 0"/>
+    <origin xyz="0 0 0.02" rpy="0 0 3.141592653589793"/>
   </joint>
   <link name="camera_optical"/>
 </robot>

@@ -1,0 +1,125 @@
+#include "sim/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+
+#include "core/common/error.h"
+#include "sim/world.h"
+#include "test_world.h"
+
+namespace nbv::sim {
+namespace {
+
+using testing::InlineScenario;
+using testing::RepoPath;
+
+struct ExpectedCounts {
+  const char* file;
+  size_t plants;
+  size_t fruits;
+  int dofs;
+};
+
+class ScenarioCountTest : public ::testing::TestWithParam<ExpectedCounts> {};
+
+TEST_P(ScenarioCountTest, HasThePapersPlantsAndRedFruits) {
+  const ExpectedCounts expected = GetParam();
+  const auto world = World::Create(LoadScenario(RepoPath(expected.file)));
+  EXPECT_EQ(world->plants().size(), expected.plants);
+  EXPECT_EQ(world->fruits().size(), expected.fruits);
+  EXPECT_EQ(world->robot().num_dofs(), expected.dofs);
+  for (size_t i = 0; i < world->fruits().size(); ++i) {
+    EXPECT_EQ(world->fruits()[i]->id, static_cast<int>(i)) << "fruit ids are 0..n-1 in order";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperScenarios, ScenarioCountTest,
+                         ::testing::Values(ExpectedCounts{"scenarios/scenario1.yaml", 4, 14, 6},
+                                           ExpectedCounts{"scenarios/scenario2.yaml", 4, 28, 9},
+                                           ExpectedCounts{"scenarios/scenario3.yaml", 12, 54, 9}),
+                         [](const ::testing::TestParamInfo<ExpectedCounts>& info) {
+                           return "scenario" + std::to_string(info.index + 1);
+                         });
+
+TEST(ScenarioTest, FruitCentresReproduceTheReferenceLayout) {
+  // Rows of ../shared/reference/scenario_fruits.csv (scenario 1, capsicum_plant_6): fruit centres
+  // in the world. The reference rounds to millimetres per scenario and the templates average the
+  // offsets over the scenarios, so they agree to about a millimetre.
+  const auto world = World::Create(LoadScenario(RepoPath("scenarios/scenario1.yaml")));
+  const Eigen::Vector3d expected[] = {{0.086, 0.641, 0.300}, {0.104, 0.550, 0.364}, {0.151, 0.432, 0.567}};
+  const int index[] = {0, 1, 6};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT((world->fruits()[index[i]]->center_W - expected[i]).norm(), 1.5e-3) << "fruit " << index[i];
+  }
+}
+
+TEST(ScenarioTest, SamePlantSeedGivesIdenticalWorld) {
+  const Scenario scenario = LoadScenario(RepoPath("scenarios/scenario1.yaml"));
+  const auto a = World::Create(scenario);
+  const auto b = World::Create(scenario);
+  EXPECT_EQ(a->mjcf(), b->mjcf());
+  Scenario other = scenario;
+  other.config.plant_seed += 1;
+  EXPECT_NE(World::Create(other)->mjcf(), a->mjcf()) << "another seed must give other plants";
+}
+
+// The message of the InputError that loading `yaml` throws.
+std::string LoadError(const std::string& name, const std::string& yaml) {
+  try {
+    InlineScenario(name, yaml);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ScenarioErrorTest, UnknownKeyNamesFileLineAndPath) {
+  const std::string error = LoadError("unknown_key", "camera:\n  hfov: 80\n");
+  EXPECT_EQ(error, "/tmp/nbvsc_test_unknown_key.yaml:4:3: camera.hfov: unknown key (did you mean "
+                   "'hfov_deg'?)");
+}
+
+TEST(ScenarioErrorTest, WrongTypeNamesFileLineAndPath) {
+  const std::string error = LoadError("wrong_type", "noise:\n  gaussian:\n    enabled: sometimes\n");
+  EXPECT_EQ(error, "/tmp/nbvsc_test_wrong_type.yaml:5:14: noise.gaussian.enabled: expected true or "
+                   "false, got 'sometimes'");
+}
+
+TEST(ScenarioErrorTest, NegativeSizeNamesFileLineAndPath) {
+  const std::string error = LoadError("negative", "camera: {min_range_m: -0.1}\n");
+  EXPECT_EQ(error, "/tmp/nbvsc_test_negative.yaml:3:23: camera.min_range_m = -0.1; violated: > 0");
+}
+
+TEST(ScenarioErrorTest, MissingTemplateFileNamesTheKey) {
+  const std::string error =
+      LoadError("missing_template", "plants:\n  - {name: p, template: no_such_plant}\n");
+  EXPECT_TRUE(std::regex_search(error, std::regex("^/tmp/nbvsc_test_missing_template.yaml:4:25: "
+                                                  "plants\\[0\\].template: file not found: .*"
+                                                  "no_such_plant.yaml$")))
+      << error;
+}
+
+TEST(ScenarioErrorTest, MissingScenarioFileIsNamed) {
+  try {
+    LoadScenario("/tmp/nbvsc_no_such_scenario.yaml");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "/tmp/nbvsc_no_such_scenario.yaml: cannot open file");
+  }
+}
+
+TEST(ScenarioErrorTest, HomeJointCountMustMatchTheRobot) {
+  const Scenario scenario = InlineScenario("home_count", "arm: {home_joints: [0, 0, 0]}\n");
+  try {
+    World::Create(scenario);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "/tmp/nbvsc_test_home_count.yaml: arm.home_joints has 3 values; the "
+                           "robot has 6 joints");
+  }
+}
+
+}  // namespace
+}  // namespace nbv::sim

@@ -1,0 +1,34 @@
+#pragma once
+
+// Small worlds for the sim tests, written inline (DESIGN: sim tests use tiny inline models).
+
+#include <fstream>
+#include <string>
+
+#include "sim/scenario.h"
+
+namespace nbv::sim::testing {
+
+inline std::string RepoPath(const std::string& relative) {
+  return std::string(NBV_SOURCE_DIR) + "/" + relative;
+}
+
+// Writes `yaml` to a scenario file under /tmp whose models_dir points at the repository's models,
+// and loads it.
+inline Scenario InlineScenario(const std::string& name, const std::string& yaml) {
+  const std::string path = "/tmp/nbvsc_test_" + name + ".yaml";
+  std::ofstream(path) << "name: " << name << "\nmodels_dir: " << RepoPath("models") << "\n"
+                      << yaml;
+  return LoadScenario(path);
+}
+
+// The static arm and a floor, nothing else; all noise off.
+inline Scenario BareStaticScenario(const std::string& extra = "") {
+  return InlineScenario("bare_static",
+                        "arm: {mount: static, mount_urdf: ur5e/static_mount.urdf}\n"
+                        "noise:\n  gaussian: {enabled: false}\n  salt_pepper: {enabled: false}\n"
+                        "  shadowing: {enabled: false}\n" +
+                            extra);
+}
+
+}  // namespace nbv::sim::testing
