@@ -52,6 +52,7 @@ struct Renderer::Impl {
     const Eigen::Vector3d eye = T_W_C.translation();
     const Eigen::Vector3d forward = T_W_C.linear().col(2);
     const Eigen::Vector3d up = -T_W_C.linear().col(1);
+    CullOutsideFrustum(T_W_C, k);
     for (auto& cam : scene.camera) {
       for (int i = 0; i < 3; ++i) {
         cam.pos[i] = static_cast<float>(eye[i]);
@@ -64,6 +65,33 @@ struct Renderer::Impl {
       cam.frustum_bottom = static_cast<float>(-kNearM * (k.height - k.cy) / k.fy);
       cam.frustum_center = static_cast<float>(kNearM * (k.width / 2.0 - k.cx) / k.fx);
     }
+  }
+
+  // Drops the scene geoms whose bounding sphere lies outside the view frustum: llvmpipe transforms
+  // every vertex it is given, and most of a large scene is out of view.
+  void CullOutsideFrustum(const Pose& T_W_C, const Intrinsics& k) {
+    const Eigen::Matrix3d R_C_W = T_W_C.linear().transpose();
+    const Eigen::Vector3d t_W = T_W_C.translation();
+    // Inward normals of the four side planes through the optical centre, in the camera frame.
+    const double left = k.cx / k.fx, right = (k.width - k.cx) / k.fx;
+    const double top = k.cy / k.fy, bottom = (k.height - k.cy) / k.fy;
+    const Eigen::Vector3d normals[4] = {Eigen::Vector3d(1, 0, left).normalized(),
+                                        Eigen::Vector3d(-1, 0, right).normalized(),
+                                        Eigen::Vector3d(0, 1, top).normalized(),
+                                        Eigen::Vector3d(0, -1, bottom).normalized()};
+    int kept = 0;
+    for (int i = 0; i < scene.ngeom; ++i) {
+      const mjvGeom& g = scene.geoms[i];
+      bool visible = true;
+      if (g.objtype == mjOBJ_GEOM && g.objid >= 0 && model->geom_type[g.objid] != mjGEOM_PLANE) {
+        const double radius = model->geom_rbound[g.objid];
+        const Eigen::Vector3d p_C = R_C_W * (Eigen::Vector3d(g.pos[0], g.pos[1], g.pos[2]) - t_W);
+        visible = p_C.z() > kNearM - radius && p_C.z() < kFarM + radius;
+        for (const auto& n : normals) visible = visible && n.dot(p_C) > -radius;
+      }
+      if (visible) scene.geoms[kept++] = g;
+    }
+    scene.ngeom = kept;
   }
 
   // Renders and reads back; rows come bottom-up from GL and are flipped here.

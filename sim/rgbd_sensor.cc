@@ -1,5 +1,6 @@
 #include "sim/rgbd_sensor.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/sensor_noise.h"
@@ -9,8 +10,11 @@ namespace nbv::sim {
 RgbdSensor::RgbdSensor(const World& world, Renderer& renderer)
     : world_(world), renderer_(renderer), camera_(world.CameraIntrinsics()) {
   const ScenarioConfig& c = world.scenario().config;
+  const double scale = c.noise.shadowing.projector_resolution_scale;
   projector_ = Intrinsics::FromHorizontalFov(
-      c.camera.width, c.camera.height, c.noise.shadowing.projector_hfov_deg * M_PI / 180.0);
+      std::max(16, static_cast<int>(std::lround(c.camera.width * scale))),
+      std::max(16, static_cast<int>(std::lround(c.camera.height * scale))),
+      c.noise.shadowing.projector_hfov_deg * M_PI / 180.0);
 }
 
 RgbdFrame RgbdSensor::Capture(const Pose& T_W_C, Rng& rng, bool with_labels) {

@@ -98,8 +98,8 @@ struct RoomConfig {
 // Offscreen rendering settings. Thread count is a config value, never the machine's core count.
 struct RenderConfig {
   int llvmpipe_threads = 0;  // LP_NUM_THREADS: 0 renders on the calling thread
-  int primitive_slices = 12;  // tessellation of capsules and cylinders
-  int primitive_stacks = 8;
+  int primitive_slices = 8;  // tessellation of capsules and cylinders
+  int primitive_stacks = 4;
 
   template <typename Archive>
   void Serialize(Archive* a) {

@@ -120,10 +120,10 @@ void ApplyGaussianNoise(const GaussianNoiseConfig& config, Rng& rng, DepthImage*
       continue;
     }
     const double z0 = z;
-    // Two draws per valid pixel, always in this order, so a seed gives one image.
-    const double relative = rng.Normal(0.0, config.relative_sigma);
-    const double absolute = rng.Normal(0.0, config.absolute_sigma_m);
-    z = ToDepth(z0 + z0 * relative + absolute);
+    // z * N(0, rel) + N(0, abs) is one normal with variance (z * rel)^2 + abs^2: one draw per
+    // valid pixel (half the cost of two, the same distribution).
+    const double sigma = std::hypot(z0 * config.relative_sigma, config.absolute_sigma_m);
+    z = ToDepth(z0 + rng.Normal(0.0, sigma));
   }
 }
 

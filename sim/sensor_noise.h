@@ -44,6 +44,10 @@ struct ShadowingConfig {
   bool enabled = true;
   double baseline_m = 0.05;
   double projector_hfov_deg = 90.0;
+  // The projector image is rendered at this fraction of the camera resolution. 0.5 saves about
+  // 5 ms per frame but adds 1-2 px dropouts on the far side of silhouettes (nearest-pixel lookup
+  // in a coarser image), so the exact geometric shadow (1.0) is the default.
+  double projector_resolution_scale = 1.0;
   double tolerance_rel = 0.01;
   double tolerance_abs_m = 0.003;
 
@@ -52,6 +56,8 @@ struct ShadowingConfig {
     a->Visit("enabled", &enabled);
     a->Visit("baseline_m", &baseline_m, config::Range::Closed(-0.5, 0.5));
     a->Visit("projector_hfov_deg", &projector_hfov_deg, config::Range::Closed(10.0, 170.0));
+    a->Visit("projector_resolution_scale", &projector_resolution_scale,
+             config::Range::Closed(0.1, 2.0));
     a->Visit("tolerance_rel", &tolerance_rel, config::Range::Closed(0.0, 0.5));
     a->Visit("tolerance_abs_m", &tolerance_abs_m, config::Range::Closed(0.0, 0.1));
   }
