@@ -29,7 +29,8 @@ Fixture& Get(const std::string& scenario_file) {
   static std::map<std::string, Fixture> fixtures;
   Fixture& f = fixtures[scenario_file];
   if (!f.world) {
-    f.world = nbv::sim::World::Create(LoadScenario(std::string(NBV_SOURCE_DIR) + "/" + scenario_file));
+    f.world =
+        nbv::sim::World::Create(LoadScenario(std::string(NBV_SOURCE_DIR) + "/" + scenario_file));
     f.renderer = nbv::sim::Renderer::Create(*f.world);
   }
   return f;
@@ -52,6 +53,21 @@ void BM_SensorFrame(benchmark::State& state, const std::string& scenario_file) {
   state.SetLabel(f.renderer->Description().substr(0, 32));
 }
 
+// The rendering the sensor needs per view: colour + depth in one pass, then the projector depth.
+void BM_RenderPasses(benchmark::State& state, const std::string& scenario_file) {
+  Fixture& f = Get(scenario_file);
+  const nbv::Pose T_W_C = SideView(*f.world);
+  nbv::sim::RgbdSensor sensor(*f.world, *f.renderer);
+  const auto k = sensor.intrinsics();
+  const auto projector = sensor.projector_intrinsics();
+  const nbv::Pose T_W_P =
+      T_W_C * Eigen::Translation3d(f.world->scenario().config.noise.shadowing.baseline_m, 0, 0);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.renderer->Render(T_W_C, k));
+    benchmark::DoNotOptimize(f.renderer->RenderDepth(T_W_P, projector));
+  }
+}
+
 void BM_ColorDepthPass(benchmark::State& state, const std::string& scenario_file) {
   Fixture& f = Get(scenario_file);
   const nbv::Pose T_W_C = SideView(*f.world);
@@ -62,10 +78,8 @@ void BM_ColorDepthPass(benchmark::State& state, const std::string& scenario_file
 void BM_DepthPass(benchmark::State& state, const std::string& scenario_file) {
   Fixture& f = Get(scenario_file);
   const nbv::Pose T_W_C = SideView(*f.world);
-  const auto full = f.world->CameraIntrinsics();
   const int width = static_cast<int>(state.range(0));
   const auto k = nbv::Intrinsics::FromHorizontalFov(width, width * 3 / 4, 80.0 * M_PI / 180.0);
-  (void)full;
   for (auto _ : state) benchmark::DoNotOptimize(f.renderer->RenderDepth(T_W_C, k));
 }
 
@@ -89,17 +103,29 @@ void BM_SensorNoise(benchmark::State& state, const std::string& scenario_file) {
       T_W_C * Eigen::Translation3d(c.noise.shadowing.baseline_m, 0, 0), projector);
   nbv::Rng rng(1);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(nbv::sim::ApplySensorNoise(c.noise, k, projector, depth,
-                                                        &projector_depth, 0.15, 3.0, rng));
+    benchmark::DoNotOptimize(
+        nbv::sim::ApplySensorNoise(c.noise, k, projector, depth, &projector_depth, 0.15, 3.0, rng));
   }
 }
 
-BENCHMARK_CAPTURE(BM_SensorNoise, scenario3, std::string("scenarios/scenario3.yaml"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_SensorFrame, scenario1, std::string("scenarios/scenario1.yaml"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_SensorFrame, scenario3, std::string("scenarios/scenario3.yaml"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ColorDepthPass, scenario3, std::string("scenarios/scenario3.yaml"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_DepthPass, scenario3, std::string("scenarios/scenario3.yaml"))->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_LabelPass, scenario3, std::string("scenarios/scenario3.yaml"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SensorNoise, scenario3, std::string("scenarios/scenario3.yaml"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SensorFrame, scenario1, std::string("scenarios/scenario1.yaml"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SensorFrame, scenario3, std::string("scenarios/scenario3.yaml"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RenderPasses, scenario1, std::string("scenarios/scenario1.yaml"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RenderPasses, scenario3, std::string("scenarios/scenario3.yaml"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ColorDepthPass, scenario3, std::string("scenarios/scenario3.yaml"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DepthPass, scenario3, std::string("scenarios/scenario3.yaml"))
+    ->Arg(640)
+    ->Arg(320)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LabelPass, scenario3, std::string("scenarios/scenario3.yaml"))
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -25,5 +25,5 @@ workspace:
 plants:
   - {name: capsicum_plant_6, template: capsicum_6, position_m: [0.233, 0.551, 0.081]}
   - {name: capsicum_plant_6_0, template: capsicum_6, position_m: [-0.296, 0.568, -0.047]}
-  - {name: capsicum_plant_6_no_fruits, template: capsicum_2, position_m: [0.606, 0.626, -0.072]}
-  - {name: capsicum_plant_6_no_fruits_0, template: capsicum_1, position_m: [0.798, 0.257, -0.180]}
+  - {name: capsicum_plant_6_no_fruits, template: capsicum_6_no_fruits, position_m: [0.606, 0.626, -0.072]}
+  - {name: capsicum_plant_6_no_fruits_0, template: capsicum_6_no_fruits, position_m: [0.798, 0.257, -0.180]}

@@ -223,6 +223,7 @@ kill_chroot_processes() {
     for p in /proc/[0-9]*; do
       r=$(readlink "$p/root" 2>/dev/null) || continue
       if [[ $r == "$ROOT" || $r == "$ROOT"/* ]]; then
+        log "SIG$sig to pid ${p#/proc/} ($(cat "$p/comm" 2>/dev/null)), still running in the chroot"
         kill "-$sig" "${p#/proc/}" 2>/dev/null && found=1
       fi
     done
@@ -369,7 +370,7 @@ make_base() {
   local include=()
   # apt needs ca-certificates only for an https mirror; a bare install has none otherwise.
   [[ $MIRROR != https://* ]] || include=(--include=ca-certificates)
-  log "debootstrap --variant=minbase ${include[*]} $SUITE $ROOT $MIRROR"
+  log "debootstrap --variant=minbase ${include[*]:+${include[*]} }$SUITE $ROOT $MIRROR"
   debootstrap --variant=minbase "${include[@]}" "$SUITE" "$ROOT" "$MIRROR"
   [ -z "$(mounts_under_root)" ] || die "debootstrap left mounts under $ROOT"
   rm -rf "$ROOT"/var/cache/apt/archives/*.deb "$ROOT"/var/lib/apt/lists/*
@@ -453,9 +454,9 @@ print_summary() {
     [ "${STEP_RCS[$i]}" -eq 0 ] || failed=1
   done
   printf '%-34s %5s %6d:%02d\n' total "" $((SECONDS / 60)) $((SECONDS % 60))
-  line=$(step_output "B4-ctest" | grep -E 'tests passed|No tests were found' | tail -1)
+  line=$(step_output "B4-ctest" | grep -E "tests passed|No tests were found" | tail -1 || true)
   echo "ctest:   ${line:-(ctest did not run)}"
-  line=$(step_output "A1-install-deps" | grep -E '^install-deps:' | tail -1)
+  line=$(step_output "A1-install-deps" | grep -E "^install-deps:" | tail -1 || true)
   echo "2nd install-deps: ${line:-(did not run)}"
   echo "render outputs (${RENDER_DIR}):"
   if ! check_render_outputs; then failed=1; fi
@@ -475,7 +476,7 @@ main() {
   flock -n 9 || { echo "check-fresh-debian: another run is using $ROOT" >&2; exit 1; }
 
   # Everything from here on also goes to the log file (tee -i: survives Ctrl-C to write the cleanup).
-  : >"$LOG"
+  [ "$CLEAN_ONLY" -eq 1 ] || : >"$LOG"   # --clean appends to the last run's log
   exec > >(tee -ia "$LOG") 2>&1
   TEE_PID=$!
   trap cleanup EXIT

@@ -25,20 +25,20 @@ constexpr int kSegments = 60;
 // The random parameters of one fruit's shape, in a unit-sized frame (rescaled at the end).
 struct PepperShape {
   int lobes = 4;
-  double lobe_phase = 0.0;    // azimuth of the first crease
-  double lobe_depth = 0.1;    // relative radius lost at a crease at full weight
-  double warp = 0.0;          // unequal lobe widths: azimuth warp amplitude (< 1)
+  double lobe_phase = 0.0;  // azimuth of the first crease
+  double lobe_depth = 0.1;  // relative radius lost at a crease at full weight
+  double warp = 0.0;        // unequal lobe widths: azimuth warp amplitude (< 1)
   double warp_phase = 0.0;
-  double depth_var1 = 0.0;    // lobe depth varies around the fruit (first and second harmonic)
+  double depth_var1 = 0.0;  // lobe depth varies around the fruit (first and second harmonic)
   double depth_phase1 = 0.0;
   double depth_var2 = 0.0;
   double depth_phase2 = 0.0;
-  double blockiness = 3.0;    // exponent of the meridional profile (2 = round, larger = boxier)
-  double stem_depth = 0.18;   // relative depression at the stem end (+z)
+  double blockiness = 3.0;   // exponent of the meridional profile (2 = round, larger = boxier)
+  double stem_depth = 0.18;  // relative depression at the stem end (+z)
   double stem_width_rad = 0.42;
   double blossom_depth = 0.08;  // shallower depression at the blossom end (-z)
   double blossom_width_rad = 0.42;
-  double taper = 0.06;        // shoulders wider than the blossom end
+  double taper = 0.06;  // shoulders wider than the blossom end
 };
 
 PepperShape DrawShape(Rng& rng) {

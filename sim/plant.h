@@ -28,8 +28,8 @@ struct FruitTemplate {
 // which a plant is generated deterministically by seed.
 struct PlantTemplate {
   std::string name;
-  double height_m = 0.8;        // top of the main stem above the plant origin
-  int leaf_count = 40;          // 20..75
+  double height_m = 0.8;  // top of the main stem above the plant origin
+  int leaf_count = 40;    // 20..75
   double leaf_length_min_m = 0.06;
   double leaf_length_max_m = 0.18;
   double canopy_radius_m = 0.22;  // how far leaves reach from the stem
@@ -58,21 +58,21 @@ struct Capsule {
 
 // Ground truth of one red fruit.
 struct Fruit {
-  int id = 0;                 // index over the whole scenario, in plant order
+  int id = 0;  // index over the whole scenario, in plant order
   int index_in_plant = 0;
   Eigen::Vector3d center_W = Eigen::Vector3d::Zero();  // centre of the bounding box
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();    // bounding-box size of the mesh
-  TriangleMesh mesh_W;        // closed, outward faces
-  double volume_m3 = 0.0;     // exact volume of mesh_W
-  std::vector<Eigen::Vector3d> surface_samples_W;  // uniform over the area
+  TriangleMesh mesh_W;                                 // closed, outward faces
+  double volume_m3 = 0.0;                              // exact volume of mesh_W
+  std::vector<Eigen::Vector3d> surface_samples_W;      // uniform over the area
 };
 
 // One generated plant: everything in the world frame.
 struct Plant {
   std::string name;
-  std::vector<Capsule> stems;          // stem, branches, petioles, peduncles (green-brown)
-  std::vector<TriangleMesh> leaves;    // thin closed blades (green)
-  std::vector<Fruit> fruits;           // red sweet peppers
+  std::vector<Capsule> stems;        // stem, branches, petioles, peduncles (green-brown)
+  std::vector<TriangleMesh> leaves;  // thin closed blades (green)
+  std::vector<Fruit> fruits;         // red sweet peppers
 };
 
 // A pepper-shaped closed mesh centred at the origin with its bounding box exactly `size_m`

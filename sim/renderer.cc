@@ -75,10 +75,9 @@ struct Renderer::Impl {
     // Inward normals of the four side planes through the optical centre, in the camera frame.
     const double left = k.cx / k.fx, right = (k.width - k.cx) / k.fx;
     const double top = k.cy / k.fy, bottom = (k.height - k.cy) / k.fy;
-    const Eigen::Vector3d normals[4] = {Eigen::Vector3d(1, 0, left).normalized(),
-                                        Eigen::Vector3d(-1, 0, right).normalized(),
-                                        Eigen::Vector3d(0, 1, top).normalized(),
-                                        Eigen::Vector3d(0, -1, bottom).normalized()};
+    const Eigen::Vector3d normals[4] = {
+        Eigen::Vector3d(1, 0, left).normalized(), Eigen::Vector3d(-1, 0, right).normalized(),
+        Eigen::Vector3d(0, 1, top).normalized(), Eigen::Vector3d(0, -1, bottom).normalized()};
     int kept = 0;
     for (int i = 0; i < scene.ngeom; ++i) {
       const mjvGeom& g = scene.geoms[i];
@@ -107,7 +106,8 @@ struct Renderer::Impl {
   RgbImage ReadRgb(const Intrinsics& k) const {
     RgbImage rgb(k.width, k.height, 3);
     for (int v = 0; v < k.height; ++v) {
-      const unsigned char* row = rgb_buffer.data() + static_cast<size_t>(k.height - 1 - v) * k.width * 3;
+      const unsigned char* row =
+          rgb_buffer.data() + static_cast<size_t>(k.height - 1 - v) * k.width * 3;
       std::copy(row, row + static_cast<size_t>(k.width) * 3, &rgb.at(0, v, 0));
     }
     return rgb;
@@ -190,9 +190,8 @@ LabelImage Renderer::RenderLabels(const Pose& T_W_C, const Intrinsics& k) {
     if (g.segid >= static_cast<int>(label_of_segment.size())) {
       label_of_segment.resize(g.segid + 1, labels::kBackground);
     }
-    label_of_segment[g.segid] = (g.objtype == mjOBJ_GEOM && g.objid >= 0)
-                                    ? geom_labels[g.objid]
-                                    : labels::kBackground;
+    label_of_segment[g.segid] =
+        (g.objtype == mjOBJ_GEOM && g.objid >= 0) ? geom_labels[g.objid] : labels::kBackground;
   }
   scene.flags[mjRND_SEGMENT] = 1;
   scene.flags[mjRND_IDCOLOR] = 1;

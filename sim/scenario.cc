@@ -37,8 +37,8 @@ Scenario LoadScenario(const std::string& path,
       throw InputError(reader->Locate(key + ".name") + key + ".name: duplicate plant name '" +
                        c.plants[i].name + "'");
     }
-    const std::string file = require_file(
-        models / "plants" / (c.plants[i].template_name + ".yaml"), key + ".template");
+    const std::string file =
+        require_file(models / "plants" / (c.plants[i].template_name + ".yaml"), key + ".template");
     scenario.plant_templates.push_back(LoadPlantTemplate(file));
   }
   return scenario;

@@ -112,7 +112,7 @@ struct RenderConfig {
 // A scenario file (scenarios/*.yaml). Immutable after load.
 struct ScenarioConfig {
   std::string name;
-  std::uint64_t plant_seed = 1;   // geometry of every plant derives from it
+  std::uint64_t plant_seed = 1;  // geometry of every plant derives from it
   int fruit_surface_samples = 2000;
   std::string models_dir = "../models";  // relative to the scenario file
   ArmConfig arm;

@@ -84,7 +84,8 @@ TriangleMesh MergeMeshes(const std::vector<TriangleMesh>& meshes) {
   for (const auto& m : meshes) {
     const int offset = static_cast<int>(merged.vertices.size());
     merged.vertices.insert(merged.vertices.end(), m.vertices.begin(), m.vertices.end());
-    for (const auto& f : m.faces) merged.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+    for (const auto& f : m.faces)
+      merged.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
   }
   return merged;
 }
@@ -146,8 +147,9 @@ class MjcfBuilder {
          << "  <statistic extent=\"4\" center=\"0 0 1\"/>\n"
          << "  <visual>\n"
          << "    <global offwidth=\"" << offwidth << "\" offheight=\"" << offheight << "\"/>\n"
-         << "    <quality shadowsize=\"0\" offsamples=\"0\" numslices=\"" << c.render.primitive_slices
-         << "\" numstacks=\"" << c.render.primitive_stacks << "\" numquads=\"1\"/>\n"
+         << "    <quality shadowsize=\"0\" offsamples=\"0\" numslices=\""
+         << c.render.primitive_slices << "\" numstacks=\"" << c.render.primitive_stacks
+         << "\" numquads=\"1\"/>\n"
          << "    <headlight ambient=\"0.3 0.3 0.3\" diffuse=\"0.45 0.45 0.45\" "
             "specular=\"0.05 0.05 0.05\"/>\n"
          << "    <map znear=\"0.01\" zfar=\"20\"/>\n"
@@ -163,7 +165,8 @@ class MjcfBuilder {
     out_ << "  </asset>\n  <worldbody>\n"
          << "    <light directional=\"true\" castshadow=\"false\" pos=\"0 0 6\" "
             "dir=\"0.3 0.2 -1\" diffuse=\"0.55 0.55 0.55\" specular=\"0.1 0.1 0.1\"/>\n";
-    Geom("    ", "type=\"plane\" size=\"6 6 0.1\" material=\"floor\" contype=\"0\" conaffinity=\"0\"",
+    Geom("    ",
+         "type=\"plane\" size=\"6 6 0.1\" material=\"floor\" contype=\"0\" conaffinity=\"0\"",
          labels::kRoom);
     if (c.room.walls) Walls();
     RobotBodies();
@@ -187,7 +190,8 @@ class MjcfBuilder {
     for (size_t p = 0; p < w_.plants.size(); ++p) {
       const Plant& plant = w_.plants[p];
       if (!plant.leaves.empty()) AddMesh("leaves_" + std::to_string(p), MergeMeshes(plant.leaves));
-      for (const Fruit& fruit : plant.fruits) AddMesh("fruit_" + std::to_string(fruit.id), fruit.mesh_W);
+      for (const Fruit& fruit : plant.fruits)
+        AddMesh("fruit_" + std::to_string(fruit.id), fruit.mesh_W);
     }
   }
 
@@ -197,10 +201,13 @@ class MjcfBuilder {
     for (int i = 0; i < 4; ++i) {
       const bool along_x = i < 2;
       const double s = (i % 2 == 0) ? 1.0 : -1.0;
-      const Eigen::Vector3d pos = along_x ? Eigen::Vector3d(s * d, 0, h / 2) : Eigen::Vector3d(0, s * d, h / 2);
-      const Eigen::Vector3d size = along_x ? Eigen::Vector3d(0.1, d, h / 2) : Eigen::Vector3d(d, 0.1, h / 2);
-      Geom("    ", "type=\"box\" pos=\"" + Vec(pos) + "\" size=\"" + Vec(size) +
-                       "\" material=\"wall\" contype=\"0\" conaffinity=\"0\"",
+      const Eigen::Vector3d pos =
+          along_x ? Eigen::Vector3d(s * d, 0, h / 2) : Eigen::Vector3d(0, s * d, h / 2);
+      const Eigen::Vector3d size =
+          along_x ? Eigen::Vector3d(0.1, d, h / 2) : Eigen::Vector3d(d, 0.1, h / 2);
+      Geom("    ",
+           "type=\"box\" pos=\"" + Vec(pos) + "\" size=\"" + Vec(size) +
+               "\" material=\"wall\" contype=\"0\" conaffinity=\"0\"",
            labels::kRoom);
     }
   }
@@ -263,7 +270,9 @@ class MjcfBuilder {
 
   void EmitShapes(const motion::RobotLink& link, const std::string& in, int label) {
     for (const auto& s : link.visuals) {
-      Geom(in, ShapeAttributes(s) + " rgba=\"" + Rgba(s.rgba) + "\" contype=\"0\" conaffinity=\"0\" group=\"0\"",
+      Geom(in,
+           ShapeAttributes(s) + " rgba=\"" + Rgba(s.rgba) +
+               "\" contype=\"0\" conaffinity=\"0\" group=\"0\"",
            label);
     }
     for (const auto& s : link.collisions) {
@@ -277,27 +286,31 @@ class MjcfBuilder {
       out_ << "    <body name=\"plant_" << plant.name << "\">\n";
       for (const Capsule& c : plant.stems) {
         if ((c.to_W - c.from_W).norm() < 1e-6) continue;
-        Geom("      ", "type=\"capsule\" fromto=\"" + Vec(c.from_W) + " " + Vec(c.to_W) +
-                           "\" size=\"" + std::to_string(c.radius_m) +
-                           "\" material=\"stem_green\" contype=\"2\" conaffinity=\"1\" group=\"1\"",
+        Geom("      ",
+             "type=\"capsule\" fromto=\"" + Vec(c.from_W) + " " + Vec(c.to_W) + "\" size=\"" +
+                 std::to_string(c.radius_m) +
+                 "\" material=\"stem_green\" contype=\"2\" conaffinity=\"1\" group=\"1\"",
              labels::kStem);
       }
       if (!plant.leaves.empty()) {
-        Geom("      ", "type=\"mesh\" mesh=\"leaves_" + std::to_string(p) +
-                           "\" material=\"leaf_green\" contype=\"0\" conaffinity=\"0\" group=\"0\"",
+        Geom("      ",
+             "type=\"mesh\" mesh=\"leaves_" + std::to_string(p) +
+                 "\" material=\"leaf_green\" contype=\"0\" conaffinity=\"0\" group=\"0\"",
              labels::kLeaf);
       }
       for (const TriangleMesh& leaf : plant.leaves) {
         Eigen::Vector3d center, half;
         Eigen::Matrix3d axes;
         LeafBox(leaf, &center, &axes, &half);
-        Geom("      ", "type=\"box\" pos=\"" + Vec(center) + "\" quat=\"" + Quat(axes) +
-                           "\" size=\"" + Vec(half) + "\" contype=\"2\" conaffinity=\"1\" group=\"3\"",
+        Geom("      ",
+             "type=\"box\" pos=\"" + Vec(center) + "\" quat=\"" + Quat(axes) + "\" size=\"" +
+                 Vec(half) + "\" contype=\"2\" conaffinity=\"1\" group=\"3\"",
              labels::kLeaf);
       }
       for (const Fruit& fruit : plant.fruits) {
-        Geom("      ", "type=\"mesh\" mesh=\"fruit_" + std::to_string(fruit.id) +
-                           "\" material=\"fruit_red\" contype=\"2\" conaffinity=\"1\" group=\"0\"",
+        Geom("      ",
+             "type=\"mesh\" mesh=\"fruit_" + std::to_string(fruit.id) +
+                 "\" material=\"fruit_red\" contype=\"2\" conaffinity=\"1\" group=\"0\"",
              labels::kFruitBase + fruit.id);
       }
       out_ << "    </body>\n";
@@ -329,17 +342,17 @@ std::unique_ptr<World> World::Create(const Scenario& scenario) {
   const auto& home = scenario.config.arm.home_joints;
   if (!home.empty() && static_cast<int>(home.size()) != impl->robot.num_dofs()) {
     throw InputError(Where(scenario.path) + "arm.home_joints has " + std::to_string(home.size()) +
-                     " values; the robot has " + std::to_string(impl->robot.num_dofs()) + " joints");
+                     " values; the robot has " + std::to_string(impl->robot.num_dofs()) +
+                     " joints");
   }
 
   const ScenarioConfig& c = scenario.config;
   int next_fruit = 0;
   for (size_t i = 0; i < c.plants.size(); ++i) {
     const PlantPlacement& place = c.plants[i];
-    impl->plants.push_back(GeneratePlant(scenario.plant_templates[i], place.name, place.position_m,
-                                         place.yaw_rad,
-                                         DeriveSeed(c.plant_seed, "plant/" + place.name),
-                                         next_fruit, c.fruit_surface_samples));
+    impl->plants.push_back(GeneratePlant(
+        scenario.plant_templates[i], place.name, place.position_m, place.yaw_rad,
+        DeriveSeed(c.plant_seed, "plant/" + place.name), next_fruit, c.fruit_surface_samples));
     next_fruit += static_cast<int>(impl->plants.back().fruits.size());
   }
   for (const Plant& plant : impl->plants) {

@@ -4,16 +4,17 @@
 // files or users is reported with nbv::InputError instead (core/common/error.h).
 
 namespace nbv::internal {
-[[noreturn]] void CheckFailed(const char* file, int line, const char* condition, const char* message);
+[[noreturn]] void CheckFailed(const char* file, int line, const char* condition,
+                              const char* message);
 }  // namespace nbv::internal
 
-#define NBV_CHECK(condition)                                                   \
-  do {                                                                         \
+#define NBV_CHECK(condition)                                                            \
+  do {                                                                                  \
     if (!(condition)) ::nbv::internal::CheckFailed(__FILE__, __LINE__, #condition, ""); \
   } while (false)
 
-#define NBV_CHECK_MSG(condition, message)                                                  \
-  do {                                                                                     \
+#define NBV_CHECK_MSG(condition, message)                                                    \
+  do {                                                                                       \
     if (!(condition)) ::nbv::internal::CheckFailed(__FILE__, __LINE__, #condition, message); \
   } while (false)
 

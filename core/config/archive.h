@@ -30,7 +30,8 @@ struct Range {
 
 // One field list drives loading, saving and printing (Drake's Serialize(Archive*) pattern). Each
 // config struct has
-//   template <typename Archive> void Serialize(Archive* a) { a->Visit("voxel_size_m", &voxel_size_m, Range::Positive()); ... }
+//   template <typename Archive> void Serialize(Archive* a) { a->Visit("voxel_size_m",
+//   &voxel_size_m, Range::Positive()); ... }
 // and an archive reads the fields from YAML, writes them, or checks them.
 class Archive {
  public:

@@ -91,7 +91,9 @@ struct YamlReader::Impl {
     YAML::Node n = Child(key);
     if (n.IsDefined() && !n.IsScalar()) {
       Fail(n, ChildPath(key) + ": expected a single value, got a " +
-                  (n.IsMap() ? "map" : n.IsSequence() ? "list" : "null"));
+                  (n.IsMap()        ? "map"
+                   : n.IsSequence() ? "list"
+                                    : "null"));
     }
     return n;
   }
@@ -144,8 +146,8 @@ std::unique_ptr<YamlReader> YamlReader::FromString(const std::string& text,
   try {
     impl->root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(Where(file, e.mark.line + 1, e.mark.column + 1) + "YAML syntax error: " +
-                     e.msg);
+    throw InputError(Where(file, e.mark.line + 1, e.mark.column + 1) +
+                     "YAML syntax error: " + e.msg);
   }
   if (impl->root.IsNull()) impl->root = YAML::Node(YAML::NodeType::Map);
   if (!impl->root.IsMap()) {
@@ -243,7 +245,7 @@ void YamlReader::Visit(std::string_view key, int* value, const Range& range) {
       !range.Contains(static_cast<double>(parsed))) {
     impl_->Fail(n, impl_->ChildPath(key) + " = " + n.Scalar() + "; violated: " +
                        (range.Contains(static_cast<double>(parsed)) ? "fits in 32 bits"
-                                                                     : range.Describe()));
+                                                                    : range.Describe()));
   }
   *value = static_cast<int>(parsed);
 }
@@ -257,8 +259,8 @@ void YamlReader::Visit(std::string_view key, std::uint64_t* value) {
   try {
     *value = n.as<std::uint64_t>();
   } catch (const YAML::Exception&) {
-    impl_->Fail(n, impl_->ChildPath(key) + ": expected a non-negative integer, got '" +
-                       n.Scalar() + "'");
+    impl_->Fail(
+        n, impl_->ChildPath(key) + ": expected a non-negative integer, got '" + n.Scalar() + "'");
   }
 }
 
@@ -295,7 +297,8 @@ void YamlReader::Visit(std::string_view key, std::vector<double>* value, const R
   if (!n.IsSequence()) impl_->Fail(n, path + ": expected a list of numbers");
   std::vector<double> out;
   for (size_t i = 0; i < n.size(); ++i) {
-    if (!n[i].IsScalar()) impl_->Fail(n[i], path + "[" + std::to_string(i) + "]: expected a number");
+    if (!n[i].IsScalar())
+      impl_->Fail(n[i], path + "[" + std::to_string(i) + "]: expected a number");
     out.push_back(impl_->ReadDouble(n[i], path + "[" + std::to_string(i) + "]", range));
   }
   *value = std::move(out);
@@ -306,8 +309,8 @@ void YamlReader::VisitChoice(std::string_view key, std::string* value,
   const YAML::Node n = impl_->Scalar(key);
   if (!n.IsDefined()) return;
   if (std::find(choices.begin(), choices.end(), n.Scalar()) == choices.end()) {
-    impl_->Fail(n, impl_->ChildPath(key) + " = '" + n.Scalar() + "'; expected one of: " +
-                       Join(choices));
+    impl_->Fail(
+        n, impl_->ChildPath(key) + " = '" + n.Scalar() + "'; expected one of: " + Join(choices));
   }
   *value = n.Scalar();
 }

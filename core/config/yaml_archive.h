@@ -9,10 +9,10 @@
 
 namespace nbv::config {
 
-// Reads a config struct from YAML, strictly: an unknown key (with a close-match hint), a wrong type,
-// a value out of range or a failed Require throws nbv::InputError naming file:line:column and the
-// key path, e.g. "scenarios/s2.yaml:14:7: sensor.noise.gaussian.relative_sigma = -1; violated: >= 0".
-// Absent keys keep their defaults.
+// Reads a config struct from YAML, strictly: an unknown key (with a close-match hint), a wrong
+// type, a value out of range or a failed Require throws nbv::InputError naming file:line:column and
+// the key path, e.g. "scenarios/s2.yaml:14:7: sensor.noise.gaussian.relative_sigma = -1; violated:
+// >= 0". Absent keys keep their defaults.
 class YamlReader final : public Archive {
  public:
   // Parses `text`; `file` is the name used in messages.

@@ -71,10 +71,9 @@ std::vector<Eigen::Vector3d> SampleSurfaceUniform(const TriangleMesh& mesh, int 
   samples.reserve(count);
   for (int i = 0; i < count; ++i) {
     const double pick = rng.Uniform() * total;
-    const size_t face =
-        std::min<size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), pick) -
-                             cumulative.begin(),
-                         mesh.faces.size() - 1);
+    const size_t face = std::min<size_t>(
+        std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin(),
+        mesh.faces.size() - 1);
     double r1 = rng.Uniform();
     double r2 = rng.Uniform();
     if (r1 + r2 > 1.0) {  // fold the square onto the triangle

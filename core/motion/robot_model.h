@@ -27,9 +27,9 @@ struct RobotLink {
   int parent = -1;  // index into RobotModel::links(); parents come before children
   JointType joint_type = JointType::kFixed;
   std::string joint_name;
-  Pose T_P_J = Pose::Identity();  // joint frame in the parent link frame
+  Pose T_P_J = Pose::Identity();                    // joint frame in the parent link frame
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // in the joint frame, unit length
-  int dof = -1;                                      // index into q, -1 for fixed joints
+  int dof = -1;                                     // index into q, -1 for fixed joints
   std::vector<RobotShape> visuals;
   std::vector<RobotShape> collisions;
 };

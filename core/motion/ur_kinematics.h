@@ -6,7 +6,8 @@
 
 namespace nbv::motion {
 
-// Standard Denavit-Hartenberg parameters of a UR arm: T_(i-1)_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i).
+// Standard Denavit-Hartenberg parameters of a UR arm: T_(i-1)_i = Rz(q_i) Tz(d_i) Tx(a_i)
+// Rx(alpha_i).
 struct DhParameters {
   std::array<double, 6> d;
   std::array<double, 6> a;

@@ -199,7 +199,8 @@ int RunRender(const std::vector<std::string>& args, std::ostream& out) {
     out << kRenderHelp;
     return 0;
   }
-  if (!options.positional.empty()) throw UsageError("unexpected argument '" + options.positional[0] + "'");
+  if (!options.positional.empty())
+    throw UsageError("unexpected argument '" + options.positional[0] + "'");
   const std::string scenario_path = Require(options, "scenario");
   const std::string out_dir = Require(options, "out");
   const std::uint64_t seed =
@@ -209,9 +210,9 @@ int RunRender(const std::vector<std::string>& args, std::ostream& out) {
   auto start = Clock::now();
   const auto world = sim::World::Create(scenario);
   const double world_ms = MillisecondsSince(start);
-  const Eigen::VectorXd q =
-      options.values.count("joints") ? ParseJoints(options.values.at("joints"), *world)
-                                     : world->HomeJoints();
+  const Eigen::VectorXd q = options.values.count("joints")
+                                ? ParseJoints(options.values.at("joints"), *world)
+                                : world->HomeJoints();
 
   std::error_code error;
   fs::create_directories(out_dir, error);
@@ -230,9 +231,9 @@ int RunRender(const std::vector<std::string>& args, std::ostream& out) {
 
   const MaskImage mask = perception::FruitMask(frame.rgb, scenario.config.fruit_mask);
   const sim::CameraConfig& camera = scenario.config.camera;
-  PointCloud cloud = perception::DepthToCloud(frame.depth, frame.intrinsics, T_W_C,
-                                              camera.min_range_m, camera.max_range_m, &frame.rgb,
-                                              &mask);
+  PointCloud cloud =
+      perception::DepthToCloud(frame.depth, frame.intrinsics, T_W_C, camera.min_range_m,
+                               camera.max_range_m, &frame.rgb, &mask);
   // Fruit points red, the rest as seen.
   for (size_t i = 0; i < cloud.size(); ++i) {
     if (cloud.is_fruit[i]) cloud.colors[i] = {255, 0, 0};
@@ -265,12 +266,12 @@ int RunRender(const std::vector<std::string>& args, std::ostream& out) {
       << "camera at (" << std::setprecision(3) << T_W_C.translation().x() << ", "
       << T_W_C.translation().y() << ", " << T_W_C.translation().z() << ")\n"
       << "valid depth pixels " << valid << " of " << frame.depth.size() << ", fruit pixels "
-      << fruit_pixels << ", cloud " << cloud.size() << " points (" << fruit_points
-      << " fruit)\n"
+      << fruit_pixels << ", cloud " << cloud.size() << " points (" << fruit_points << " fruit)\n"
       << std::setprecision(1) << "timing: world " << world_ms << " ms, renderer " << renderer_ms
       << " ms, frame (rgb+depth+projector+labels) " << frame_ms << " ms\n"
       << "renderer: " << renderer->Description() << "\n"
-      << "wrote " << out_dir << "/{rgb,depth,fruit_mask,segmentation,labels,overview}.png, cloud.ply\n";
+      << "wrote " << out_dir
+      << "/{rgb,depth,fruit_mask,segmentation,labels,overview}.png, cloud.ply\n";
   return 0;
 }
 
@@ -294,16 +295,16 @@ int RunScenario(const std::vector<std::string>& args, std::ostream& out) {
     const auto& place = c.plants[p];
     out << "plant " << plant.name << " (template " << place.template_name << ") at "
         << std::setprecision(3) << place.position_m.x() << ", " << place.position_m.y() << ", "
-        << place.position_m.z() << ": " << plant.leaves.size() << " leaves, "
-        << plant.stems.size() << " stem segments, " << plant.fruits.size() << " fruits\n";
+        << place.position_m.z() << ": " << plant.leaves.size() << " leaves, " << plant.stems.size()
+        << " stem segments, " << plant.fruits.size() << " fruits\n";
   }
   out << "\n  id  plant                              centre_x  centre_y  centre_z   size_x  "
          "size_y  size_z  volume_ml  samples\n";
   double total_ml = 0.0;
   for (const sim::Plant& plant : world->plants()) {
     for (const sim::Fruit& f : plant.fruits) {
-      out << std::setw(4) << f.id << "  " << std::left << std::setw(32) << plant.name
-          << std::right << std::setprecision(3) << std::setw(10) << f.center_W.x() << std::setw(10)
+      out << std::setw(4) << f.id << "  " << std::left << std::setw(32) << plant.name << std::right
+          << std::setprecision(3) << std::setw(10) << f.center_W.x() << std::setw(10)
           << f.center_W.y() << std::setw(10) << f.center_W.z() << std::setw(9) << f.size_m.x()
           << std::setw(8) << f.size_m.y() << std::setw(8) << f.size_m.z() << std::setprecision(1)
           << std::setw(11) << f.volume_m3 * 1e6 << std::setw(9) << f.surface_samples_W.size()

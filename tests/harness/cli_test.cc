@@ -26,7 +26,9 @@ CliRun Cli(const std::vector<std::string>& args) {
   return {code, out.str(), err.str()};
 }
 
-std::string Repo(const std::string& relative) { return std::string(NBV_SOURCE_DIR) + "/" + relative; }
+std::string Repo(const std::string& relative) {
+  return std::string(NBV_SOURCE_DIR) + "/" + relative;
+}
 
 TEST(CliTest, HelpListsCommands) {
   const CliRun run = Cli({"--help"});
@@ -54,14 +56,15 @@ TEST(CliTest, BadScenarioFailsWithFileLineAndKey) {
   std::ofstream(path) << "name: bad\ncamera:\n  width: wide\n";
   const CliRun run = Cli({"render", "--scenario", path, "--out", "/tmp/nbvsc_cli_unused"});
   EXPECT_EQ(run.code, 2);
-  EXPECT_EQ(run.err, "nbvsc render: /tmp/nbvsc_cli_bad.yaml:3:10: camera.width: expected an "
-                     "integer, got 'wide'\n");
+  EXPECT_EQ(run.err,
+            "nbvsc render: /tmp/nbvsc_cli_bad.yaml:3:10: camera.width: expected an "
+            "integer, got 'wide'\n");
   EXPECT_FALSE(fs::exists("/tmp/nbvsc_cli_unused")) << "nothing is written for bad input";
 }
 
 TEST(CliTest, BadOverrideFailsBeforeAnyWork) {
   const CliRun run = Cli({"render", "--scenario", Repo("scenarios/scenario1.yaml"), "--set",
-                       "noise.gaussian.relative_sigma=-1", "--out", "/tmp/nbvsc_cli_unused2"});
+                          "noise.gaussian.relative_sigma=-1", "--out", "/tmp/nbvsc_cli_unused2"});
   EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("(--set): noise.gaussian.relative_sigma = -1; violated: in [0, 0.1]"),
             std::string::npos)
@@ -70,7 +73,7 @@ TEST(CliTest, BadOverrideFailsBeforeAnyWork) {
 
 TEST(CliTest, WrongJointCountIsUsageError) {
   const CliRun run = Cli({"render", "--scenario", Repo("scenarios/scenario1.yaml"), "--joints",
-                       "0,0,0", "--out", "/tmp/nbvsc_cli_joints"});
+                          "0,0,0", "--out", "/tmp/nbvsc_cli_joints"});
   EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("--joints: expected 6 values"), std::string::npos) << run.err;
 }
@@ -78,8 +81,8 @@ TEST(CliTest, WrongJointCountIsUsageError) {
 TEST(CliTest, RenderWritesEveryOutput) {
   const std::string dir = "/tmp/nbvsc_cli_render";
   fs::remove_all(dir);
-  const CliRun run = Cli({"render", "--scenario", Repo("scenarios/scenario1.yaml"), "--seed", "3",
-                       "--out", dir});
+  const CliRun run =
+      Cli({"render", "--scenario", Repo("scenarios/scenario1.yaml"), "--seed", "3", "--out", dir});
   ASSERT_EQ(run.code, 0) << run.err;
   for (const char* name : {"rgb.png", "depth.png", "fruit_mask.png", "segmentation.png",
                            "labels.png", "overview.png", "cloud.ply"}) {
@@ -96,7 +99,8 @@ TEST(CliTest, RenderWritesEveryOutput) {
   for (size_t i = 0; i < cloud.size(); ++i) {
     if (!cloud.is_fruit[i]) continue;
     ++fruit;
-    EXPECT_EQ(cloud.colors[i], (Eigen::Matrix<std::uint8_t, 3, 1>(255, 0, 0))) << "fruit points are red";
+    EXPECT_EQ(cloud.colors[i], (Eigen::Matrix<std::uint8_t, 3, 1>(255, 0, 0)))
+        << "fruit points are red";
   }
   EXPECT_GT(fruit, 500u) << "the home view of scenario 1 shows fruit";
 }

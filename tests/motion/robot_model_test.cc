@@ -53,7 +53,8 @@ TEST(RobotModelTest, StaticArmForwardKinematicsEqualsDhFormula) {
   const int tool0 = robot.LinkIndex("tool0");
   ASSERT_GE(tool0, 0);
   Pose T_W_base = Pose::Identity();
-  T_W_base.translate(Eigen::Vector3d(0, 0, 0.86)).rotate(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
+  T_W_base.translate(Eigen::Vector3d(0, 0, 0.86))
+      .rotate(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
   Rng rng(11);
   for (int trial = 0; trial < 1000; ++trial) {
     const Eigen::VectorXd q = RandomJoints(robot, rng);
@@ -77,9 +78,12 @@ TEST(RobotModelTest, CameraSitsTwoCentimetresAlongToolZ) {
   const auto poses = robot.LinkPoses(q);
   const Pose& tool0 = poses[robot.LinkIndex("tool0")];
   const Pose& camera = poses[robot.LinkIndex("camera_optical")];
-  EXPECT_TRUE((camera.translation() - tool0.translation()).isApprox(0.02 * tool0.linear().col(2), 1e-12));
-  EXPECT_TRUE(camera.linear().col(2).isApprox(tool0.linear().col(2), 1e-12)) << "optical z = tool z";
-  EXPECT_TRUE(camera.linear().col(0).isApprox(-tool0.linear().col(0), 1e-12)) << "optical x = -tool x";
+  EXPECT_TRUE(
+      (camera.translation() - tool0.translation()).isApprox(0.02 * tool0.linear().col(2), 1e-12));
+  EXPECT_TRUE(camera.linear().col(2).isApprox(tool0.linear().col(2), 1e-12))
+      << "optical z = tool z";
+  EXPECT_TRUE(camera.linear().col(0).isApprox(-tool0.linear().col(0), 1e-12))
+      << "optical x = -tool x";
 }
 
 TEST(RobotModelTest, RetractableArmHangsFromGantryAtWorldCoordinates) {
@@ -100,7 +104,8 @@ TEST(RobotModelTest, RetractableArmHangsFromGantryAtWorldCoordinates) {
   Rng rng(2);
   const Eigen::VectorXd r = RandomJoints(robot, rng);
   const auto poses = robot.LinkPoses(r);
-  const Pose relative = poses[robot.LinkIndex("base_link")].inverse() * poses[robot.LinkIndex("tool0")];
+  const Pose relative =
+      poses[robot.LinkIndex("base_link")].inverse() * poses[robot.LinkIndex("tool0")];
   const Pose expected = UrForwardKinematics(DhParameters::Ur5e(), ArmJoints(r));
   EXPECT_LT((relative.translation() - expected.translation()).norm(), 1e-9);
 }

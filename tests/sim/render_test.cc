@@ -76,7 +76,8 @@ TEST(RenderTest, MujocoKinematicsAgreeWithDhFormula) {
   const int tool0 = mj_name2id(m, mjOBJ_BODY, "tool0");
   ASSERT_GE(tool0, 0);
   Pose T_W_base = Pose::Identity();
-  T_W_base.translate(Eigen::Vector3d(0, 0, 0.86)).rotate(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
+  T_W_base.translate(Eigen::Vector3d(0, 0, 0.86))
+      .rotate(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
   Rng rng(4);
   for (int trial = 0; trial < 200; ++trial) {
     std::array<double, 6> q;
@@ -86,13 +87,15 @@ TEST(RenderTest, MujocoKinematicsAgreeWithDhFormula) {
     }
     mj_kinematics(m, d);
     const Pose expected = T_W_base * motion::UrForwardKinematics(motion::DhParameters::Ur5e(), q);
-    const Eigen::Vector3d position(d->xpos[3 * tool0], d->xpos[3 * tool0 + 1], d->xpos[3 * tool0 + 2]);
+    const Eigen::Vector3d position(d->xpos[3 * tool0], d->xpos[3 * tool0 + 1],
+                                   d->xpos[3 * tool0 + 2]);
     Eigen::Matrix3d R;
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) R(r, c) = d->xmat[9 * tool0 + 3 * r + c];
     }
     ASSERT_LT((position - expected.translation()).norm(), 1e-3) << "trial " << trial;
-    ASSERT_LT(Eigen::AngleAxisd(R.transpose() * expected.linear()).angle(), 1e-3) << "trial " << trial;
+    ASSERT_LT(Eigen::AngleAxisd(R.transpose() * expected.linear()).angle(), 1e-3)
+        << "trial " << trial;
   }
   mj_deleteData(d);
 }
@@ -156,7 +159,8 @@ TEST_F(Scenario1HomeTest, HsvMaskFindsFruitsAndNothingElse) {
   const double precision = static_cast<double>(true_positive) / (true_positive + false_positive);
   const double recall = static_cast<double>(true_positive) / fruit_pixels;
   std::string confusions;
-  for (const auto& [label, n] : false_by_label) confusions += " label " + std::to_string(label) + ": " + std::to_string(n);
+  for (const auto& [label, n] : false_by_label)
+    confusions += " label " + std::to_string(label) + ": " + std::to_string(n);
   EXPECT_GE(precision, 0.98) << "false positives by label:" << confusions;
   EXPECT_GE(recall, 0.9) << fruit_pixels << " visible fruit pixels";
   RecordProperty("precision", std::to_string(precision));
@@ -164,8 +168,8 @@ TEST_F(Scenario1HomeTest, HsvMaskFindsFruitsAndNothingElse) {
 }
 
 TEST_F(Scenario1HomeTest, FruitPixelsLieOnGroundTruthSurfaces) {
-  const PointCloud cloud = perception::DepthToCloud(frame_->ideal_depth, frame_->intrinsics,
-                                                    frame_->T_W_C, 0.15, 3.0);
+  const PointCloud cloud =
+      perception::DepthToCloud(frame_->ideal_depth, frame_->intrinsics, frame_->T_W_C, 0.15, 3.0);
   // Same pixel order as the depth image: walk both together.
   std::vector<double> errors;
   size_t i = 0;
@@ -202,7 +206,8 @@ TEST_F(Scenario1HomeTest, LeavesOccludeSomeFruitSurfaceFromHome) {
       const int u = static_cast<int>(uv.x()), v = static_cast<int>(uv.y());
       if (u < 0 || v < 0 || u >= k.width || v >= k.height) continue;
       ++in_view;
-      if (frame_->labels.at(u, v) == labels::kLeaf && frame_->ideal_depth.at(u, v) < s_C.z() - 0.01) {
+      if (frame_->labels.at(u, v) == labels::kLeaf &&
+          frame_->ideal_depth.at(u, v) < s_C.z() - 0.01) {
         ++behind_leaf;
       }
     }

@@ -48,10 +48,12 @@ TEST(ScenarioTest, FruitCentresReproduceTheReferenceLayout) {
   // in the world. The reference rounds to millimetres per scenario and the templates average the
   // offsets over the scenarios, so they agree to about a millimetre.
   const auto world = World::Create(LoadScenario(RepoPath("scenarios/scenario1.yaml")));
-  const Eigen::Vector3d expected[] = {{0.086, 0.641, 0.300}, {0.104, 0.550, 0.364}, {0.151, 0.432, 0.567}};
+  const Eigen::Vector3d expected[] = {
+      {0.086, 0.641, 0.300}, {0.104, 0.550, 0.364}, {0.151, 0.432, 0.567}};
   const int index[] = {0, 1, 6};
   for (int i = 0; i < 3; ++i) {
-    EXPECT_LT((world->fruits()[index[i]]->center_W - expected[i]).norm(), 1.5e-3) << "fruit " << index[i];
+    EXPECT_LT((world->fruits()[index[i]]->center_W - expected[i]).norm(), 1.5e-3)
+        << "fruit " << index[i];
   }
 }
 
@@ -77,14 +79,17 @@ std::string LoadError(const std::string& name, const std::string& yaml) {
 
 TEST(ScenarioErrorTest, UnknownKeyNamesFileLineAndPath) {
   const std::string error = LoadError("unknown_key", "camera:\n  hfov: 80\n");
-  EXPECT_EQ(error, "/tmp/nbvsc_test_unknown_key.yaml:4:3: camera.hfov: unknown key (did you mean "
-                   "'hfov_deg'?)");
+  EXPECT_EQ(error,
+            "/tmp/nbvsc_test_unknown_key.yaml:4:3: camera.hfov: unknown key (did you mean "
+            "'hfov_deg'?)");
 }
 
 TEST(ScenarioErrorTest, WrongTypeNamesFileLineAndPath) {
-  const std::string error = LoadError("wrong_type", "noise:\n  gaussian:\n    enabled: sometimes\n");
-  EXPECT_EQ(error, "/tmp/nbvsc_test_wrong_type.yaml:5:14: noise.gaussian.enabled: expected true or "
-                   "false, got 'sometimes'");
+  const std::string error =
+      LoadError("wrong_type", "noise:\n  gaussian:\n    enabled: sometimes\n");
+  EXPECT_EQ(error,
+            "/tmp/nbvsc_test_wrong_type.yaml:5:14: noise.gaussian.enabled: expected true or "
+            "false, got 'sometimes'");
 }
 
 TEST(ScenarioErrorTest, NegativeSizeNamesFileLineAndPath) {
@@ -116,8 +121,9 @@ TEST(ScenarioErrorTest, HomeJointCountMustMatchTheRobot) {
     World::Create(scenario);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "/tmp/nbvsc_test_home_count.yaml: arm.home_joints has 3 values; the "
-                           "robot has 6 joints");
+    EXPECT_STREQ(e.what(),
+                 "/tmp/nbvsc_test_home_count.yaml: arm.home_joints has 3 values; the "
+                 "robot has 6 joints");
   }
 }
 

@@ -17,8 +17,7 @@ inline std::string RepoPath(const std::string& relative) {
 // and loads it.
 inline Scenario InlineScenario(const std::string& name, const std::string& yaml) {
   const std::string path = "/tmp/nbvsc_test_" + name + ".yaml";
-  std::ofstream(path) << "name: " << name << "\nmodels_dir: " << RepoPath("models") << "\n"
-                      << yaml;
+  std::ofstream(path) << "name: " << name << "\nmodels_dir: " << RepoPath("models") << "\n" << yaml;
   return LoadScenario(path);
 }
 
