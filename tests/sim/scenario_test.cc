@@ -22,6 +22,8 @@ struct ExpectedCounts {
   int dofs;
 };
 
+void PrintTo(const ExpectedCounts& c, std::ostream* os) { *os << c.file; }
+
 class ScenarioCountTest : public ::testing::TestWithParam<ExpectedCounts> {};
 
 TEST_P(ScenarioCountTest, HasThePapersPlantsAndRedFruits) {
