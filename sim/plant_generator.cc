@@ -110,35 +110,6 @@ double EllipsoidDistanceLowerBound(const FruitBody& f, const Vector3d& p) {
   return k <= 1.0 ? 0.0 : (k - 1.0) * f.semi_axes.minCoeff();
 }
 
-// Euclidean distance from p to the bounding ellipsoid, 0 inside. The closest point is
-// x_i = a_i^2 y_i / (t + a_i^2) with t > 0 the root of sum_i (a_i y_i / (t + a_i^2))^2 = 1, which
-// is decreasing in t; bisection finds it to machine precision.
-double EllipsoidDistance(const FruitBody& f, const Vector3d& p) {
-  const Vector3d y = (p - f.center).cwiseAbs();
-  const Vector3d& a = f.semi_axes;
-  if (y.cwiseQuotient(a).squaredNorm() <= 1.0) return 0.0;
-  double lo = 0.0;
-  double hi = a.maxCoeff() * y.norm();
-  for (int iteration = 0; iteration < 100 && lo < hi; ++iteration) {
-    const double t = 0.5 * (lo + hi);
-    if (t <= lo || t >= hi) break;
-    double g = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      const double r = a[i] * y[i] / (t + a[i] * a[i]);
-      g += r * r;
-    }
-    if (g > 1.0) {
-      lo = t;
-    } else {
-      hi = t;
-    }
-  }
-  const double t = 0.5 * (lo + hi);
-  Vector3d x;
-  for (int i = 0; i < 3; ++i) x[i] = a[i] * a[i] * y[i] / (t + a[i] * a[i]);
-  return (y - x).norm();
-}
-
 // Squared distance from p to the triangle abc (closest point by Voronoi regions).
 double PointTriangleDistanceSquared(const Vector3d& p, const Vector3d& a, const Vector3d& b,
                                     const Vector3d& c) {
@@ -482,8 +453,37 @@ TriangleMesh MakeBlade(const BladeShape& s, double thickness) {
   return mesh;
 }
 
+// The pepper mesh is star-shaped about its centre (a latitude/longitude grid): p is inside when
+// the ray from the centre through p meets the surface beyond p.
+bool InsideFruit(const FruitBody& f, const Vector3d& p) {
+  const Vector3d d = p - f.center;
+  const double length = d.norm();
+  if (length < 1e-12) return true;
+  const Vector3d dir = d / length;
+  for (const auto& face : f.mesh.faces) {
+    // Moller-Trumbore from the centre along dir.
+    const Vector3d& a = f.mesh.vertices[face[0]];
+    const Vector3d e1 = f.mesh.vertices[face[1]] - a;
+    const Vector3d e2 = f.mesh.vertices[face[2]] - a;
+    const Vector3d h = dir.cross(e2);
+    const double det = e1.dot(h);
+    if (std::abs(det) < 1e-15) continue;
+    const Vector3d s = f.center - a;
+    const double u = s.dot(h) / det;
+    if (u < 0.0 || u > 1.0) continue;
+    const Vector3d q = s.cross(e1);
+    const double v = dir.dot(q) / det;
+    if (v < 0.0 || u + v > 1.0) continue;
+    const double t = e2.dot(q) / det;
+    if (t > 0.0) return t > length;
+  }
+  return false;
+}
+
 // True if every vertex and face centre of the blade is at least `clearance` from each fruit's
-// bounding ellipsoid.
+// surface and outside it. Blade vertices lie at most ~2 cm apart, so a blade that crossed a fruit
+// would have a vertex within `clearance` (1 cm) of its surface. Testing the mesh rather than the
+// fruit's bounding ellipsoid lets leaves hug the fruits, which is what makes them occlude.
 bool BladeClear(const std::vector<FruitBody>& fruits, const TriangleMesh& blade, double clearance) {
   Vector3d lo;
   Vector3d hi;
@@ -493,7 +493,8 @@ bool BladeClear(const std::vector<FruitBody>& fruits, const TriangleMesh& blade,
   for (const auto& f : fruits) {
     if (EllipsoidDistanceLowerBound(f, center) >= radius + clearance) continue;
     auto clear = [&](const Vector3d& p) {
-      return EllipsoidDistanceLowerBound(f, p) >= clearance || EllipsoidDistance(f, p) >= clearance;
+      if (EllipsoidDistanceLowerBound(f, p) >= clearance) return true;
+      return MeshDistanceCapped(f, p, clearance) >= clearance && !InsideFruit(f, p);
     };
     for (const auto& v : blade.vertices) {
       if (!clear(v)) return false;

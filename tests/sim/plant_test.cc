@@ -396,12 +396,15 @@ TEST(PlantTest, GeneratedPlantsMeetTheSpecification) {
       for (const auto& s : f.surface_samples_W) {
         ASSERT_LT(((s - f.center_W).cwiseAbs() - 0.5 * f.size_m).maxCoeff(), 1e-9);
       }
-      // Leaves keep clear of the fruit: a vertex inside the bounding ellipsoid grown by 5 mm per
-      // axis would be within 5 mm of the ellipsoid.
+      // Leaves keep clear of the fruit (the generator asks for 1 cm from its surface): no leaf
+      // vertex inside it or within 5 mm of its surface.
       const Vector3d semi = BoundingSemiAxes(f) + Vector3d::Constant(0.005);
+      const ParityInside inside(f.mesh_W, 16);
       for (const auto& leaf : plant.leaves) {
         for (const auto& v : leaf.vertices) {
-          ASSERT_GT((v - f.center_W).cwiseQuotient(semi).norm(), 1.0) << "fruit " << i;
+          if ((v - f.center_W).cwiseQuotient(semi).norm() > 1.0) continue;  // far: skip the mesh
+          ASSERT_FALSE(inside.Inside(v)) << "leaf vertex inside fruit " << i;
+          ASSERT_GT(MeshDistance(f.mesh_W, v), 0.005) << "fruit " << i;
         }
       }
     }
