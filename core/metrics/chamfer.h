@@ -1,0 +1,36 @@
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace nbv::metrics {
+
+// Chamfer distances between a reconstructed surface sample and a ground-truth surface sample.
+//
+// Variant (reference/models.md section 5): NON-SQUARED Euclidean nearest-neighbour distances,
+// averaged per direction ("one-sided" or directed Chamfer):
+//   reconstruction_to_truth = (1/|P|) sum_{p in P} min_{q in Q} |p - q|   (accuracy, table default)
+//   truth_to_reconstruction = (1/|Q|) sum_{q in Q} min_{p in P} |q - p|   (completeness)
+//   mean                    = (reconstruction_to_truth + truth_to_reconstruction) / 2  ("CD-l1")
+// Inputs are in metres, outputs in millimetres.
+struct ChamferResult {
+  // False when either set has no finite point; then every distance is 0 (never NaN).
+  bool valid = false;
+  double reconstruction_to_truth_mm = 0.0;
+  double truth_to_reconstruction_mm = 0.0;
+  double mean_mm = 0.0;
+  // Points that entered the computation (finite points only).
+  size_t n_reconstruction = 0;
+  size_t n_truth = 0;
+  // Points dropped from both inputs together because a coordinate was NaN or infinite.
+  size_t n_nonfinite_dropped = 0;
+};
+
+// Exact nearest neighbours (kd-tree, no approximation). Points with a non-finite coordinate are
+// dropped and counted in n_nonfinite_dropped; if a set is then empty the result is not valid.
+ChamferResult Chamfer(const std::vector<Eigen::Vector3d>& reconstruction_m,
+                      const std::vector<Eigen::Vector3d>& truth_m);
+
+}  // namespace nbv::metrics
