@@ -17,4 +17,6 @@ nbv_add_test(harness_test SOURCES harness/cli_test.cc DEPS nbv_harness)
 # Dependency rules of DESIGN.md, checked on every test run.
 add_test(NAME lint.include_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint_includes.sh
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_subdirectory(mapping)
+add_subdirectory(completion)
 add_subdirectory(metrics)

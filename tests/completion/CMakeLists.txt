@@ -1,0 +1,1 @@
+nbv_add_test(completion_test SOURCES superellipsoid_test.cc superellipsoid_fit_test.cc DEPS nbv_completion)
