@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <regex>
 
 #include "core/common/error.h"
 #include "sim/world.h"
@@ -102,10 +101,12 @@ TEST(ScenarioErrorTest, NegativeSizeNamesFileLineAndPath) {
 TEST(ScenarioErrorTest, MissingTemplateFileNamesTheKey) {
   const std::string error =
       LoadError("missing_template", "plants:\n  - {name: p, template: no_such_plant}\n");
-  EXPECT_TRUE(std::regex_search(error, std::regex("^/tmp/nbvsc_test_missing_template.yaml:4:25: "
-                                                  "plants\\[0\\].template: file not found: .*"
-                                                  "no_such_plant.yaml$")))
-      << error;
+  const std::string prefix =
+      "/tmp/nbvsc_test_missing_template.yaml:4:25: plants[0].template: file not found: ";
+  const std::string suffix = "/models/plants/no_such_plant.yaml";
+  EXPECT_EQ(error.substr(0, prefix.size()), prefix) << error;
+  ASSERT_GE(error.size(), suffix.size()) << error;
+  EXPECT_EQ(error.substr(error.size() - suffix.size()), suffix) << error;
 }
 
 TEST(ScenarioErrorTest, MissingScenarioFileIsNamed) {
