@@ -14,4 +14,5 @@ if(NBV_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 find_package(Ceres REQUIRED)      # Ceres::ceres (2.1, static)
+find_package(octomap REQUIRED)    # targets octomap, octomath (no namespace), 1.9.7
 find_package(nanoflann REQUIRED)  # nanoflann::nanoflann (header-only kd-tree)

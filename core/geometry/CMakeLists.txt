@@ -1,1 +1,2 @@
-nbv_add_library(nbv_geometry SOURCES intrinsics.cc triangle_mesh.cc superellipsoid.cc PUBLIC_DEPS nbv_common Eigen3::Eigen)
+nbv_add_library(nbv_geometry SOURCES intrinsics.cc kd_tree.cc triangle_mesh.cc superellipsoid.cc
+  PUBLIC_DEPS nbv_common Eigen3::Eigen PRIVATE_DEPS nanoflann::nanoflann)

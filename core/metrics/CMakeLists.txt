@@ -1,2 +1,2 @@
 nbv_add_library(nbv_metrics SOURCES matching.cc chamfer.cc statistics.cc
-  PUBLIC_DEPS nbv_common nbv_geometry PRIVATE_DEPS nanoflann::nanoflann)
+  PUBLIC_DEPS nbv_common nbv_geometry)

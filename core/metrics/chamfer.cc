@@ -2,26 +2,10 @@
 
 #include <cmath>
 
-#include <nanoflann.hpp>
+#include "core/geometry/kd_tree.h"
 
 namespace nbv::metrics {
 namespace {
-
-// nanoflann's dataset interface over a vector of points.
-struct PointsAdaptor {
-  const std::vector<Eigen::Vector3d>& points;
-
-  size_t kdtree_get_point_count() const { return points.size(); }
-  double kdtree_get_pt(size_t index, size_t dim) const { return points[index][dim]; }
-  template <class BoundingBox>
-  bool kdtree_get_bbox(BoundingBox& /*bbox*/) const {
-    return false;  // let nanoflann compute it
-  }
-};
-
-using KdTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
-                                        PointsAdaptor, 3, size_t>;
 
 std::vector<Eigen::Vector3d> FinitePoints(const std::vector<Eigen::Vector3d>& points,
                                           size_t* dropped) {
@@ -41,14 +25,12 @@ std::vector<Eigen::Vector3d> FinitePoints(const std::vector<Eigen::Vector3d>& po
 // `to`, in the input's unit. Both sets are non-empty.
 double MeanNearestDistance(const std::vector<Eigen::Vector3d>& from,
                            const std::vector<Eigen::Vector3d>& to) {
-  const PointsAdaptor adaptor{to};
-  // eps = 0 (the default search parameters): the search is exact.
-  const KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(/*leaf_max_size=*/10));
+  const KdTree tree(to);  // exact search
   double sum = 0.0;
   for (const Eigen::Vector3d& p : from) {
     size_t index = 0;
     double distance_sq = 0.0;
-    tree.knnSearch(p.data(), 1, &index, &distance_sq);
+    tree.Nearest(p, &index, &distance_sq);
     sum += std::sqrt(distance_sq);
   }
   return sum / static_cast<double>(from.size());

@@ -1,1 +1,1 @@
-nbv_add_test(completion_test SOURCES superellipsoid_test.cc superellipsoid_fit_test.cc DEPS nbv_completion)
+nbv_add_test(completion_test SOURCES superellipsoid_test.cc superellipsoid_fit_test.cc clustering_test.cc missing_surface_test.cc shape_tracker_test.cc DEPS nbv_completion)

@@ -1,0 +1,64 @@
+#include "core/completion/missing_surface.h"
+
+#include <cmath>
+#include <cstddef>
+
+#include "core/geometry/kd_tree.h"
+
+#include "core/common/check.h"
+
+namespace nbv::completion {
+namespace {
+
+bool IsValidShape(const Superellipsoid& s) {
+  return s.semi_axes_m.allFinite() && (s.semi_axes_m.array() > 0.0).all() && std::isfinite(s.e1) &&
+         s.e1 > 0.0 && std::isfinite(s.e2) && s.e2 > 0.0 && s.T_W_S.matrix().allFinite();
+}
+
+}  // namespace
+
+MissingSurface EstimateMissingSurface(const Superellipsoid& fit,
+                                      const std::vector<Eigen::Vector3d>& observed_W,
+                                      const MissingSurfaceConfig& config) {
+  NBV_CHECK_MSG(IsValidShape(fit), "the fit must be finite with positive axes and exponents");
+  NBV_CHECK_MSG(config.num_samples >= 1, "MissingSurfaceConfig::num_samples must be >= 1");
+  NBV_CHECK_MSG(config.missing_distance_m > 0.0 && std::isfinite(config.missing_distance_m),
+                "MissingSurfaceConfig::missing_distance_m must be finite and > 0");
+  NBV_CHECK_MSG(config.min_missing >= 0, "MissingSurfaceConfig::min_missing must be >= 0");
+
+  MissingSurface result;
+  result.complete_center_W = fit.center_W();
+  result.num_samples = config.num_samples;
+  std::vector<Eigen::Vector3d> finite;
+  finite.reserve(observed_W.size());
+  for (const Eigen::Vector3d& p : observed_W) {
+    if (p.allFinite()) finite.push_back(p);
+  }
+
+  const std::vector<Eigen::Vector3d> samples = fit.SampleSurface(config.num_samples);
+  if (finite.empty()) {
+    result.missing_points_W = samples;
+  } else {
+    const KdTree tree(finite);
+    const double threshold_sq = config.missing_distance_m * config.missing_distance_m;
+    for (const Eigen::Vector3d& sample : samples) {
+      size_t index = 0;
+      double distance_sq = 0.0;
+      tree.Nearest(sample, &index, &distance_sq);
+      if (distance_sq > threshold_sq) result.missing_points_W.push_back(sample);
+    }
+  }
+
+  result.num_missing = static_cast<int>(result.missing_points_W.size());
+  result.enters_planning = result.num_missing >= config.min_missing;
+  if (result.num_missing == 0) {
+    result.missing_centroid_W = result.complete_center_W;
+  } else {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& p : result.missing_points_W) sum += p;
+    result.missing_centroid_W = sum / static_cast<double>(result.num_missing);
+  }
+  return result;
+}
+
+}  // namespace nbv::completion

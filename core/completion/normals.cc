@@ -1,0 +1,75 @@
+#include "core/completion/normals.h"
+
+#include <cmath>
+#include <cstddef>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+#include "core/geometry/kd_tree.h"
+
+#include "core/common/check.h"
+
+namespace nbv::completion {
+namespace {
+
+// A neighbourhood whose middle eigenvalue is below this fraction of the largest is treated as a
+// line: its "normal" would be any direction perpendicular to it.
+constexpr double kMinPlanarity = 1e-6;
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> EstimateNormals(const std::vector<Eigen::Vector3d>& points,
+                                             double radius_m,
+                                             const std::optional<Eigen::Vector3d>& viewpoint_W) {
+  NBV_CHECK_MSG(radius_m > 0.0 && std::isfinite(radius_m), "normal radius must be finite and > 0");
+  std::vector<Eigen::Vector3d> normals(points.size(), Eigen::Vector3d::Zero());
+
+  std::vector<Eigen::Vector3d> finite;
+  std::vector<size_t> original;
+  finite.reserve(points.size());
+  original.reserve(points.size());
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) continue;
+    finite.push_back(points[i]);
+    original.push_back(i);
+    centroid += points[i];
+  }
+  if (finite.size() < 3) return normals;
+  centroid /= static_cast<double>(finite.size());
+  const bool toward_viewpoint = viewpoint_W.has_value() && viewpoint_W->allFinite();
+
+  const KdTree tree(finite);
+  std::vector<size_t> neighbours;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  for (size_t i = 0; i < finite.size(); ++i) {
+    const Eigen::Vector3d& p = finite[i];
+    tree.RadiusSearch(p, radius_m, &neighbours);
+    if (neighbours.size() < 3) continue;
+    // Covariance about the neighbourhood mean, with coordinates relative to p so that clusters
+    // far from the origin keep their precision.
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();
+    for (const size_t neighbour : neighbours) {
+      const Eigen::Vector3d d = finite[neighbour] - p;
+      sum += d;
+      sum_outer += d * d.transpose();
+    }
+    const double n = static_cast<double>(neighbours.size());
+    const Eigen::Vector3d mean = sum / n;
+    const Eigen::Matrix3d covariance = sum_outer / n - mean * mean.transpose();
+    solver.compute(covariance);
+    if (solver.info() != Eigen::Success) continue;
+    const Eigen::Vector3d eigenvalues = solver.eigenvalues();  // ascending
+    if (!(eigenvalues(2) > 0.0) || !(eigenvalues(1) > kMinPlanarity * eigenvalues(2))) continue;
+    Eigen::Vector3d normal = solver.eigenvectors().col(0).normalized();
+    if (!normal.allFinite()) continue;
+    const Eigen::Vector3d outward =
+        toward_viewpoint ? Eigen::Vector3d(*viewpoint_W - p) : Eigen::Vector3d(p - centroid);
+    if (normal.dot(outward) < 0.0) normal = -normal;
+    normals[original[i]] = normal;
+  }
+  return normals;
+}
+
+}  // namespace nbv::completion

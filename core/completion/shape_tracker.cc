@@ -1,0 +1,176 @@
+#include "core/completion/shape_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <tuple>
+#include <utility>
+
+#include "core/common/check.h"
+#include "core/completion/normals.h"
+
+namespace nbv::completion {
+namespace {
+
+bool IsUsable(FitOutcome outcome) {
+  return outcome == FitOutcome::kConverged || outcome == FitOutcome::kNoConvergence;
+}
+
+Eigen::Vector3d Mean(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) sum += p;
+  return points.empty() ? sum : Eigen::Vector3d(sum / static_cast<double>(points.size()));
+}
+
+bool IsFiniteNonNegative(double x) { return std::isfinite(x) && x >= 0.0; }
+
+// A candidate match of new cluster `cluster` with previous shape number `previous`.
+struct Match {
+  double distance_m;
+  int cluster;
+  int previous;
+};
+
+}  // namespace
+
+ShapeTracker::ShapeTracker(const ShapeCompletionConfig& config) : config_(config) {
+  const ClusteringConfig& c = config_.clustering;
+  NBV_CHECK_MSG(c.tolerance_m > 0.0 && std::isfinite(c.tolerance_m) && c.min_points >= 1 &&
+                    c.min_points <= c.max_points,
+                "invalid ShapeCompletionConfig::clustering");
+  NBV_CHECK_MSG(config_.normal_radius_m > 0.0 && std::isfinite(config_.normal_radius_m),
+                "ShapeCompletionConfig::normal_radius_m must be finite and > 0");
+  NBV_CHECK_MSG(IsFiniteNonNegative(config_.center_lambda),
+                "ShapeCompletionConfig::center_lambda must be finite and >= 0");
+  const MissingSurfaceConfig& m = config_.missing;
+  NBV_CHECK_MSG(m.num_samples >= 1 && m.missing_distance_m > 0.0 &&
+                    std::isfinite(m.missing_distance_m) && m.min_missing >= 0,
+                "invalid ShapeCompletionConfig::missing");
+  NBV_CHECK_MSG(config_.active_set_size >= 0, "ShapeCompletionConfig::active_set_size >= 0");
+  NBV_CHECK_MSG(IsFiniteNonNegative(config_.inactive_refit_interval_s),
+                "ShapeCompletionConfig::inactive_refit_interval_s must be finite and >= 0");
+  NBV_CHECK_MSG(IsFiniteNonNegative(config_.association_distance_m),
+                "ShapeCompletionConfig::association_distance_m must be finite and >= 0");
+}
+
+ShapeTracker::UpdateSummary ShapeTracker::Update(const PointCloud& surface_W,
+                                                 double plan_length_s) {
+  NBV_CHECK_MSG(std::isfinite(plan_length_s), "plan length must be finite");
+  NBV_CHECK_MSG(!updated_ || plan_length_s >= last_plan_length_s_,
+                "plan length must not decrease between updates");
+  updated_ = true;
+  last_plan_length_s_ = plan_length_s;
+
+  UpdateSummary summary;
+  for (const Eigen::Vector3d& p : surface_W.points) {
+    if (!p.allFinite()) ++summary.non_finite_points;
+  }
+
+  // 1. Clusters, in EuclideanClusters' order.
+  const std::vector<std::vector<int>> clusters =
+      EuclideanClusters(surface_W.points, config_.clustering);
+  const int num_clusters = static_cast<int>(clusters.size());
+  summary.clusters = num_clusters;
+  std::vector<TrackedShape> next(clusters.size());
+  for (int i = 0; i < num_clusters; ++i) {
+    TrackedShape& shape = next[i];
+    shape.points_W.reserve(clusters[i].size());
+    for (const int index : clusters[i]) shape.points_W.push_back(surface_W.points[index]);
+    shape.centroid_W = Mean(shape.points_W);
+  }
+
+  // 2. Association, greedy by distance over all pairs within the gate.
+  std::vector<Match> matches;
+  for (int i = 0; i < num_clusters; ++i) {
+    for (int j = 0; j < static_cast<int>(shapes_.size()); ++j) {
+      const TrackedShape& old = shapes_[j];
+      double distance = (next[i].centroid_W - old.centroid_W).norm();
+      if (old.has_fit)
+        distance = std::min(distance, (next[i].centroid_W - old.shape.center_W()).norm());
+      if (distance <= config_.association_distance_m) matches.push_back({distance, i, j});
+    }
+  }
+  std::sort(matches.begin(), matches.end(), [](const Match& x, const Match& y) {
+    return std::tie(x.distance_m, x.cluster, x.previous) <
+           std::tie(y.distance_m, y.cluster, y.previous);
+  });
+  std::vector<int> previous_of(clusters.size(), -1);
+  std::vector<char> previous_taken(shapes_.size(), 0);
+  for (const Match& match : matches) {
+    if (previous_of[match.cluster] >= 0 || previous_taken[match.previous]) continue;
+    previous_of[match.cluster] = match.previous;
+    previous_taken[match.previous] = 1;
+  }
+  for (int i = 0; i < num_clusters; ++i) {
+    TrackedShape& shape = next[i];
+    if (previous_of[i] < 0) {
+      shape.id = next_id_++;
+      ++summary.new_ids;
+      continue;
+    }
+    // Keep the id and the fit state; points, centroid and set membership are new.
+    TrackedShape& old = shapes_[previous_of[i]];
+    shape.id = old.id;
+    shape.has_fit = old.has_fit;
+    shape.shape = old.shape;
+    shape.outcome = old.outcome;
+    shape.fit_message = std::move(old.fit_message);
+    shape.fit_iterations = old.fit_iterations;
+    shape.warm_started = old.warm_started;
+    shape.center_estimate_W = old.center_estimate_W;
+    shape.fit_points = old.fit_points;
+    shape.last_fit_plan_length_s = old.last_fit_plan_length_s;
+    shape.fits = old.fits;
+  }
+
+  // 3. Sets: the smallest clusters are active.
+  std::vector<int> by_size(clusters.size());
+  for (int i = 0; i < num_clusters; ++i) by_size[i] = i;
+  std::sort(by_size.begin(), by_size.end(), [&](int x, int y) {
+    return std::make_pair(next[x].points_W.size(), next[x].id) <
+           std::make_pair(next[y].points_W.size(), next[y].id);
+  });
+  const int num_active = std::min(config_.active_set_size, num_clusters);
+  for (int k = 0; k < num_active; ++k) next[by_size[k]].active = true;
+  summary.active = num_active;
+
+  // Everything below goes in id order.
+  std::sort(next.begin(), next.end(),
+            [](const TrackedShape& x, const TrackedShape& y) { return x.id < y.id; });
+
+  // 4. Fits and 5. missing surfaces.
+  for (TrackedShape& shape : next) {
+    const bool due =
+        shape.active || shape.fits == 0 ||
+        plan_length_s - shape.last_fit_plan_length_s >= config_.inactive_refit_interval_s;
+    if (due) {
+      const std::vector<Eigen::Vector3d> normals =
+          EstimateNormals(shape.points_W, config_.normal_radius_m);
+      shape.center_estimate_W = EstimateCenter(shape.points_W, normals, config_.center_lambda);
+      const bool warm = shape.has_fit;
+      const FitResult fit = FitSuperellipsoid(shape.points_W, shape.center_estimate_W, config_.fit,
+                                              warm ? &shape.shape : nullptr);
+      shape.has_fit = IsUsable(fit.outcome);
+      shape.shape = fit.shape;
+      shape.outcome = fit.outcome;
+      shape.fit_message = fit.message;
+      shape.fit_iterations = fit.iterations;
+      shape.warm_started = warm;
+      shape.fit_points = static_cast<int>(shape.points_W.size());
+      shape.last_fit_plan_length_s = plan_length_s;
+      ++shape.fits;
+      shape.fitted_this_update = true;
+      ++summary.fitted;
+      if (!shape.active) ++summary.refit_inactive;
+      if (!shape.has_fit) ++summary.failed_fits;
+    }
+    if (shape.active && shape.has_fit) {
+      shape.missing = EstimateMissingSurface(shape.shape, shape.points_W, config_.missing);
+      if (shape.missing.enters_planning) ++summary.entering_planning;
+    }
+  }
+  shapes_ = std::move(next);
+  return summary;
+}
+
+}  // namespace nbv::completion

@@ -1,0 +1,130 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/completion/clustering.h"
+#include "core/completion/missing_surface.h"
+#include "core/completion/superellipsoid_fit.h"
+#include "core/config/archive.h"
+#include "core/geometry/point_cloud.h"
+#include "core/geometry/superellipsoid.h"
+
+namespace nbv::completion {
+
+// The whole shape-completion step of SPEC section 4: clustering, normals and centre, fit, active
+// and inactive sets, missing surfaces.
+struct ShapeCompletionConfig {
+  ClusteringConfig clustering;
+  // Neighbourhood radius of the normals (EstimateNormals).
+  double normal_radius_m = 0.015;
+  // Pull of the centre estimate toward the cluster mean (EstimateCenter).
+  double center_lambda = 2.5;
+  FitConfig fit;
+  MissingSurfaceConfig missing;
+  // The this-many smallest clusters form the active set.
+  int active_set_size = 10;
+  // An inactive shape is refitted once this much plan length has passed since its last fit.
+  double inactive_refit_interval_s = 4.0;
+  // A new cluster keeps the id of a previous shape whose cluster centroid or fitted centre is
+  // within this distance of the new cluster's centroid.
+  double association_distance_m = 0.03;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("clustering", &clustering);
+    a->Visit("normal_radius_m", &normal_radius_m, config::Range::Positive());
+    a->Visit("center_lambda", &center_lambda, config::Range::NonNegative());
+    a->Visit("fit", &fit);
+    a->Visit("missing", &missing);
+    a->Visit("active_set_size", &active_set_size, config::Range::NonNegative());
+    a->Visit("inactive_refit_interval_s", &inactive_refit_interval_s, config::Range::NonNegative());
+    a->Visit("association_distance_m", &association_distance_m, config::Range::NonNegative());
+  }
+};
+
+// One fruit hypothesis: a cluster of the latest update and its (possibly older) fit.
+struct TrackedShape {
+  // Stable across updates while the cluster can be associated (ShapeTracker::Update); never
+  // reused for another cluster.
+  int id = -1;
+  // The cluster's points from the latest update, and their mean.
+  std::vector<Eigen::Vector3d> points_W;
+  Eigen::Vector3d centroid_W = Eigen::Vector3d::Zero();
+  // In the active set of the latest update.
+  bool active = false;
+
+  // The latest fit attempt (possibly from an earlier update, for inactive shapes):
+  // has_fit: the solver returned a usable solution (kConverged or kNoConvergence, i.e. Ceres'
+  // IsSolutionUsable), and `shape` is it; otherwise `shape` is FitSuperellipsoid's start shape
+  // and must not be used. Always finite.
+  bool has_fit = false;
+  Superellipsoid shape;
+  FitOutcome outcome = FitOutcome::kInvalidInput;
+  std::string fit_message;
+  int fit_iterations = 0;     // Levenberg-Marquardt iterations
+  bool warm_started = false;  // started from this id's previous fit
+  Eigen::Vector3d center_estimate_W = Eigen::Vector3d::Zero();  // EstimateCenter's, the prior
+  int fit_points = 0;                                           // cluster size when fitted
+  double last_fit_plan_length_s = 0.0;
+  int fits = 0;                     // fit attempts for this id over all updates
+  bool fitted_this_update = false;  // the fit fields above are from the latest update
+
+  // Active shapes with a fit: the missing surface against the latest points. Otherwise empty,
+  // with enters_planning false.
+  MissingSurface missing;
+};
+
+// Keeps the fruit hypotheses of one trial across views (SPEC section 4.3-4.5). Deterministic:
+// the same sequence of inputs gives the same shapes, ids and fits; time is the simulated plan
+// length passed in, never the clock. Single-threaded.
+class ShapeTracker {
+ public:
+  // Requires a valid config (what loading through Serialize guarantees).
+  explicit ShapeTracker(const ShapeCompletionConfig& config);
+
+  struct UpdateSummary {
+    int clusters = 0;           // clusters found (= shapes() after the update)
+    int active = 0;             // shapes in the active set
+    int fitted = 0;             // fits run in this update, active and inactive
+    int refit_inactive = 0;     // of those, for inactive shapes
+    int failed_fits = 0;        // fits of this update without a usable solution
+    int entering_planning = 0;  // active shapes whose missing surface enters planning
+    int new_ids = 0;            // clusters that could not be associated with a previous shape
+    int non_finite_points = 0;  // input points ignored
+  };
+
+  // One update on the TSDF surface cloud (only surface_W.points is used), at the trial's plan
+  // length so far. In this order:
+  // 1. Euclidean clustering of the points; shapes() is rebuilt from these clusters (shapes whose
+  //    cluster is gone are dropped).
+  // 2. Association: the distance of a new cluster to a previous shape is the smaller of
+  //    ||centroid_new - centroid_old|| and, when the old shape has a fit, ||centroid_new -
+  //    centre_fit||. Pairs within association_distance_m are matched one-to-one, greedily by
+  //    increasing distance (ties: lower cluster index, then lower id). A matched cluster keeps
+  //    the id and its fit state; the others get new ids in cluster order.
+  // 3. Sets: the active_set_size clusters with the fewest points (ties: lower id) are active.
+  // 4. Fits: every active shape, and every inactive one that was never fitted or whose last fit
+  //    is at least inactive_refit_interval_s of plan length old; the others keep their previous
+  //    fit (with the new points). A fit estimates normals and the centre on the new points and
+  //    warm-starts from the previous fit of the same id when there is one. A failed fit is
+  //    recorded in the shape's outcome and message.
+  // 5. Missing surfaces of the active shapes with a fit.
+  // plan_length_s must be finite and not less than in the previous update.
+  UpdateSummary Update(const PointCloud& surface_W, double plan_length_s);
+
+  // The shapes of the latest update, ordered by id.
+  const std::vector<TrackedShape>& shapes() const { return shapes_; }
+  const ShapeCompletionConfig& config() const { return config_; }
+
+ private:
+  ShapeCompletionConfig config_;
+  std::vector<TrackedShape> shapes_;
+  int next_id_ = 0;
+  double last_plan_length_s_ = 0.0;
+  bool updated_ = false;
+};
+
+}  // namespace nbv::completion

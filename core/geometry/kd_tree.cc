@@ -1,0 +1,71 @@
+#include "core/geometry/kd_tree.h"
+
+#include <nanoflann.hpp>
+
+#include <utility>
+
+#include "core/common/check.h"
+
+namespace nbv {
+namespace {
+
+// nanoflann's dataset interface over a vector of points.
+struct PointsAdaptor {
+  const std::vector<Eigen::Vector3d>* points;
+  size_t kdtree_get_point_count() const { return points->size(); }
+  double kdtree_get_pt(size_t index, size_t dim) const { return (*points)[index][dim]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;  // let nanoflann compute it
+  }
+};
+
+using Tree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
+                                        PointsAdaptor, 3, size_t>;
+
+}  // namespace
+
+struct KdTree::Impl {
+  explicit Impl(std::vector<Eigen::Vector3d> p)
+      : points(std::move(p)),
+        adaptor{&points},
+        tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(/*leaf_max_size=*/10)) {}
+  std::vector<Eigen::Vector3d> points;
+  PointsAdaptor adaptor;
+  Tree tree;
+};
+
+KdTree::KdTree(std::vector<Eigen::Vector3d> points)
+    : impl_(std::make_unique<Impl>(std::move(points))) {}
+KdTree::~KdTree() = default;
+KdTree::KdTree(KdTree&&) noexcept = default;
+KdTree& KdTree::operator=(KdTree&&) noexcept = default;
+
+size_t KdTree::size() const { return impl_->points.size(); }
+const std::vector<Eigen::Vector3d>& KdTree::points() const { return impl_->points; }
+
+bool KdTree::Nearest(const Eigen::Vector3d& query, size_t* index, double* squared_distance) const {
+  if (impl_->points.empty()) return false;
+  size_t found = 0;
+  double distance_sq = 0.0;
+  impl_->tree.knnSearch(query.data(), 1, &found, &distance_sq);
+  *index = found;
+  *squared_distance = distance_sq;
+  return true;
+}
+
+void KdTree::RadiusSearch(const Eigen::Vector3d& query, double radius,
+                          std::vector<size_t>* indices) const {
+  NBV_CHECK(radius >= 0.0);
+  indices->clear();
+  if (impl_->points.empty()) return;
+  // nanoflann's L2 adaptor works with squared distances and keeps d^2 < radius^2 (strict).
+  std::vector<std::pair<size_t, double>> matches;
+  const nanoflann::SearchParams unsorted(/*checks_IGNORED_=*/32, /*eps_=*/0.0f, /*sorted_=*/false);
+  impl_->tree.radiusSearch(query.data(), radius * radius, matches, unsorted);
+  indices->reserve(matches.size());
+  for (const auto& m : matches) indices->push_back(m.first);
+}
+
+}  // namespace nbv

@@ -1,0 +1,35 @@
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace nbv {
+
+// Exact nearest-neighbour and radius queries over a fixed set of 3-D points (a nanoflann kd-tree,
+// kept out of this header). Every module's neighbour search goes through here.
+class KdTree {
+ public:
+  // Copies the points; the caller drops non-finite ones first.
+  explicit KdTree(std::vector<Eigen::Vector3d> points);
+  ~KdTree();
+  KdTree(KdTree&&) noexcept;
+  KdTree& operator=(KdTree&&) noexcept;
+
+  size_t size() const;
+  const std::vector<Eigen::Vector3d>& points() const;
+
+  // The nearest point's index and squared distance; false (outputs untouched) when empty.
+  bool Nearest(const Eigen::Vector3d& query, size_t* index, double* squared_distance) const;
+  // Indices of the points with squared distance < radius^2 (strict), in no particular order.
+  void RadiusSearch(const Eigen::Vector3d& query, double radius,
+                    std::vector<size_t>* indices) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nbv

@@ -1,0 +1,345 @@
+#include "core/completion/shape_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <vector>
+
+#include "core/common/rng.h"
+#include "core/config/yaml_archive.h"
+
+namespace nbv::completion {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A pepper-like truth at `center`.
+Superellipsoid Fruit(const Eigen::Vector3d& center, double size_m = 0.035) {
+  Superellipsoid s;
+  s.semi_axes_m = Eigen::Vector3d(size_m, 0.9 * size_m, 1.1 * size_m);
+  s.e1 = 0.7;
+  s.e2 = 0.8;
+  s.T_W_S = MakePose(center, Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ())));
+  return s;
+}
+
+// The part of `s` facing -x (a camera at smaller x), from `samples` Fibonacci samples, with
+// 0.5 mm Gaussian noise: about samples / 2 points.
+std::vector<Eigen::Vector3d> SeenSurface(const Superellipsoid& s, int samples, Rng& rng) {
+  std::vector<Eigen::Vector3d> points;
+  for (const Eigen::Vector3d& p : s.SampleSurface(samples)) {
+    if (p.x() > s.center_W().x()) continue;
+    points.push_back(
+        p + Eigen::Vector3d(rng.Normal(0, 5e-4), rng.Normal(0, 5e-4), rng.Normal(0, 5e-4)));
+  }
+  return points;
+}
+
+void Append(const std::vector<Eigen::Vector3d>& points, PointCloud* cloud) {
+  cloud->points.insert(cloud->points.end(), points.begin(), points.end());
+}
+
+// Centres of fruit k on a 15 cm grid, 4 per row.
+Eigen::Vector3d GridCenter(int k) {
+  return Eigen::Vector3d(0.6, -0.2 + 0.15 * (k % 4), 0.5 + 0.15 * (k / 4));
+}
+
+// The index of the truth centre nearest to p.
+int Nearest(const std::vector<Eigen::Vector3d>& centers, const Eigen::Vector3d& p) {
+  int best = 0;
+  for (int k = 1; k < static_cast<int>(centers.size()); ++k) {
+    if ((centers[k] - p).norm() < (centers[best] - p).norm()) best = k;
+  }
+  return best;
+}
+
+bool AllFinite(const TrackedShape& t) {
+  bool ok = t.centroid_W.allFinite() && t.center_estimate_W.allFinite() &&
+            t.shape.semi_axes_m.allFinite() && std::isfinite(t.shape.e1) &&
+            std::isfinite(t.shape.e2) && t.shape.T_W_S.matrix().allFinite() &&
+            t.missing.missing_centroid_W.allFinite() && t.missing.complete_center_W.allFinite();
+  for (const auto& p : t.points_W) ok = ok && p.allFinite();
+  for (const auto& p : t.missing.missing_points_W) ok = ok && p.allFinite();
+  return ok;
+}
+
+TEST(ShapeTrackerTest, IdsFollowSlightlyMovedClustersWhateverTheirOrderInTheCloud) {
+  Rng rng(11);
+  std::vector<Eigen::Vector3d> centers = {GridCenter(0), GridCenter(1), GridCenter(2)};
+  PointCloud first;
+  for (const auto& c : centers) Append(SeenSurface(Fruit(c), 400, rng), &first);
+  ShapeTracker tracker({});
+  tracker.Update(first, 0.0);
+  std::map<int, int> fruit_of_id;
+  for (const auto& t : tracker.shapes()) fruit_of_id[t.id] = Nearest(centers, t.centroid_W);
+  ASSERT_EQ(fruit_of_id.size(), 3u);
+
+  // Move every fruit by 5-8 mm and list them in reverse order, so the cluster order changes.
+  const Eigen::Vector3d moves[] = {{0.005, 0, 0}, {0, -0.006, 0.003}, {-0.004, 0.004, 0.005}};
+  PointCloud second;
+  for (int k = 2; k >= 0; --k) {
+    centers[k] += moves[k];
+    Append(SeenSurface(Fruit(centers[k]), 400, rng), &second);
+  }
+  const auto summary = tracker.Update(second, 1.0);
+  EXPECT_EQ(summary.new_ids, 0) << "every moved cluster is within the 3 cm association gate";
+  ASSERT_EQ(tracker.shapes().size(), 3u);
+  for (const auto& t : tracker.shapes()) {
+    ASSERT_EQ(fruit_of_id.count(t.id), 1u) << "id " << t.id << " is new";
+    EXPECT_EQ(Nearest(centers, t.centroid_W), fruit_of_id[t.id]) << "id " << t.id << " moved fruit";
+    EXPECT_TRUE(t.warm_started) << "id " << t.id << " was fitted from its previous shape";
+    EXPECT_EQ(t.fits, 2);
+  }
+}
+
+TEST(ShapeTrackerTest, NewClusterGetsAFreshIdAndVanishedIdsAreNotReused) {
+  Rng rng(12);
+  PointCloud ab;
+  Append(SeenSurface(Fruit(GridCenter(0)), 400, rng), &ab);
+  Append(SeenSurface(Fruit(GridCenter(1)), 400, rng), &ab);
+  ShapeTracker tracker({});
+  tracker.Update(ab, 0.0);
+  PointCloud ac;
+  Append(SeenSurface(Fruit(GridCenter(0)), 400, rng), &ac);
+  Append(SeenSurface(Fruit(GridCenter(5)), 400, rng), &ac);
+  const auto summary = tracker.Update(ac, 1.0);
+  EXPECT_EQ(summary.new_ids, 1);
+  ASSERT_EQ(tracker.shapes().size(), 2u);
+  EXPECT_EQ(tracker.shapes()[0].id, 0) << "fruit 0 kept its id";
+  EXPECT_EQ(tracker.shapes()[1].id, 2) << "the new fruit must not take the vanished fruit's id 1";
+  EXPECT_LT((tracker.shapes()[1].centroid_W - GridCenter(5)).norm(), 0.03);
+}
+
+TEST(ShapeTrackerTest, ASplitClusterHandsItsIdToOnePartOnly) {
+  // Two 3 cm spheres, closest points 8 mm apart (one cluster), then 12 mm apart (two clusters).
+  // Both parts lie within the widened gate of the merged cluster, but association is one-to-one.
+  const auto spheres = [](double gap_m) {
+    PointCloud cloud;
+    for (const double side : {-1.0, 1.0}) {
+      Superellipsoid s;
+      s.semi_axes_m = Eigen::Vector3d::Constant(0.03);
+      s.T_W_S = MakePose(Eigen::Vector3d(0.6 + side * (0.03 + gap_m / 2), 0.0, 0.5),
+                         Eigen::Quaterniond::Identity());
+      Append(s.SampleSurface(600), &cloud);
+    }
+    return cloud;
+  };
+  ShapeCompletionConfig config;
+  config.association_distance_m = 0.05;
+  config.fit.max_iterations = 20;  // the two-sphere cluster fits badly and slowly; not the point
+  ShapeTracker tracker(config);
+  ASSERT_EQ(tracker.Update(spheres(0.008), 0.0).clusters, 1);
+  const auto summary = tracker.Update(spheres(0.012), 1.0);
+  ASSERT_EQ(summary.clusters, 2);
+  EXPECT_EQ(summary.new_ids, 1);
+  ASSERT_EQ(tracker.shapes().size(), 2u);
+  EXPECT_EQ(tracker.shapes()[0].id, 0) << "one part keeps the merged cluster's id";
+  EXPECT_EQ(tracker.shapes()[1].id, 1) << "the other part must get a new id, not a duplicate";
+}
+
+TEST(ShapeTrackerTest, ActiveSetIsTheTenSmallestOfTwelveClusters) {
+  Rng rng(13);
+  PointCloud cloud;
+  // Fruit k has about 100 + 10 k points; listed largest first so size order != id order.
+  for (int k = 11; k >= 0; --k) {
+    Append(SeenSurface(Fruit(GridCenter(k)), 200 + 20 * k, rng), &cloud);
+  }
+  ShapeTracker tracker({});
+  const auto summary = tracker.Update(cloud, 0.0);
+  ASSERT_EQ(summary.clusters, 12);
+  EXPECT_EQ(summary.active, 10);
+  EXPECT_EQ(summary.fitted, 12) << "inactive shapes are fitted on first sight";
+  EXPECT_EQ(summary.refit_inactive, 2);
+  std::vector<size_t> sizes;
+  for (const auto& t : tracker.shapes()) sizes.push_back(t.points_W.size());
+  std::sort(sizes.begin(), sizes.end());
+  ASSERT_LT(sizes[9], sizes[10]) << "test geometry: sizes must separate the two sets";
+  for (const auto& t : tracker.shapes()) {
+    EXPECT_EQ(t.active, t.points_W.size() <= sizes[9])
+        << "id " << t.id << ", " << t.points_W.size() << " points";
+    if (t.active) {
+      EXPECT_EQ(t.missing.num_samples, 500) << "active shapes get a missing surface";
+      EXPECT_TRUE(t.missing.enters_planning) << "half-seen fruit, id " << t.id;
+    } else {
+      EXPECT_EQ(t.missing.num_samples, 0) << "inactive shapes get no missing surface";
+      EXPECT_FALSE(t.missing.enters_planning);
+    }
+  }
+}
+
+TEST(ShapeTrackerTest, EqualSizedClustersEnterTheActiveSetByLowerId) {
+  Rng rng(14);
+  PointCloud cloud;
+  for (int k = 0; k < 3; ++k) {
+    // The same noise-free sample at three places: exactly equal sizes.
+    const auto points = Fruit(GridCenter(k)).SampleSurface(300);
+    Append(points, &cloud);
+  }
+  ShapeCompletionConfig config;
+  config.active_set_size = 2;
+  ShapeTracker tracker(config);
+  tracker.Update(cloud, 0.0);
+  ASSERT_EQ(tracker.shapes().size(), 3u);
+  EXPECT_TRUE(tracker.shapes()[0].active);
+  EXPECT_TRUE(tracker.shapes()[1].active);
+  EXPECT_FALSE(tracker.shapes()[2].active) << "tie in size: the higher id is left out";
+}
+
+TEST(ShapeTrackerTest, InactiveShapeIsRefitOnlyAfterFourSecondsOfPlanLength) {
+  Rng rng(15);
+  ShapeCompletionConfig config;
+  config.active_set_size = 0;  // everything inactive
+  ShapeTracker tracker(config);
+  const Superellipsoid truth = Fruit(GridCenter(0));
+  PointCloud cloud;
+  Append(SeenSurface(truth, 400, rng), &cloud);
+  const struct {
+    double plan_length_s;
+    bool refit;
+  } steps[] = {{0.0, true}, {1.0, false}, {3.99, false}, {4.0, true}, {7.9, false}, {8.0, true}};
+  int expected_fits = 0;
+  for (const auto& step : steps) {
+    // New points every time (another noise draw), as a growing TSDF would give.
+    PointCloud moved;
+    Append(SeenSurface(truth, 400, rng), &moved);
+    const Superellipsoid before = tracker.shapes().empty() ? truth : tracker.shapes()[0].shape;
+    const auto summary = tracker.Update(moved, step.plan_length_s);
+    expected_fits += step.refit;
+    ASSERT_EQ(tracker.shapes().size(), 1u);
+    const TrackedShape& t = tracker.shapes()[0];
+    EXPECT_EQ(summary.refit_inactive, step.refit ? 1 : 0) << "at " << step.plan_length_s << " s";
+    EXPECT_EQ(t.fits, expected_fits) << "at " << step.plan_length_s << " s";
+    EXPECT_EQ(t.fitted_this_update, step.refit);
+    EXPECT_TRUE(t.has_fit);
+    EXPECT_EQ(t.points_W, moved.points) << "the points are always the latest";
+    if (!step.refit) {
+      EXPECT_TRUE(t.shape.T_W_S.isApprox(before.T_W_S, 0.0)) << "the previous fit is kept";
+      EXPECT_EQ(t.shape.semi_axes_m, before.semi_axes_m);
+    }
+  }
+  EXPECT_EQ(tracker.shapes()[0].last_fit_plan_length_s, 8.0);
+}
+
+TEST(ShapeTrackerTest, WarmStartFromThePreviousFitNeedsFewerIterations) {
+  // Two scans of one fruit (independent noise). The second fit of a tracker that saw the first
+  // scan starts from that fit; a fresh tracker fits the second scan from the baseline's start.
+  Rng rng(16);
+  const Superellipsoid truth = Fruit(GridCenter(0), 0.04);
+  PointCloud scan1, scan2;
+  Append(SeenSurface(truth, 1200, rng), &scan1);
+  Append(SeenSurface(truth, 1200, rng), &scan2);
+  ShapeTracker tracker({});
+  tracker.Update(scan1, 0.0);
+  tracker.Update(scan2, 1.0);
+  ShapeTracker fresh({});
+  fresh.Update(scan2, 1.0);
+  ASSERT_EQ(tracker.shapes().size(), 1u);
+  ASSERT_EQ(fresh.shapes().size(), 1u);
+  const TrackedShape& warm = tracker.shapes()[0];
+  const TrackedShape& cold = fresh.shapes()[0];
+  ASSERT_TRUE(warm.has_fit) << warm.fit_message;
+  ASSERT_TRUE(cold.has_fit) << cold.fit_message;
+  EXPECT_TRUE(warm.warm_started);
+  EXPECT_FALSE(cold.warm_started);
+  EXPECT_LT(warm.fit_iterations, cold.fit_iterations)
+      << "cold " << cold.fit_iterations << " vs warm " << warm.fit_iterations << " iterations";
+  EXPECT_LT((cold.shape.center_W() - truth.center_W()).norm(), 0.003) << "sanity of the fit";
+  EXPECT_LT((warm.shape.center_W() - cold.shape.center_W()).norm(), 5e-4)
+      << "both starts reach the same minimum";
+}
+
+TEST(ShapeTrackerTest, SameInputsGiveIdenticalShapes) {
+  std::vector<PointCloud> clouds(2);
+  Rng rng(17);
+  for (auto& cloud : clouds) {
+    for (int k = 0; k < 3; ++k) Append(SeenSurface(Fruit(GridCenter(k)), 300, rng), &cloud);
+  }
+  ShapeTracker a({}), b({});
+  for (int i = 0; i < 2; ++i) {
+    a.Update(clouds[i], i);
+    b.Update(clouds[i], i);
+  }
+  ASSERT_EQ(a.shapes().size(), b.shapes().size());
+  for (size_t i = 0; i < a.shapes().size(); ++i) {
+    EXPECT_EQ(a.shapes()[i].id, b.shapes()[i].id);
+    EXPECT_EQ(a.shapes()[i].shape.T_W_S.matrix(), b.shapes()[i].shape.T_W_S.matrix());
+    EXPECT_EQ(a.shapes()[i].shape.semi_axes_m, b.shapes()[i].shape.semi_axes_m);
+    EXPECT_EQ(a.shapes()[i].missing.missing_points_W, b.shapes()[i].missing.missing_points_W);
+  }
+}
+
+TEST(ShapeTrackerTest, EmptyAndOnePointCloudsGiveNoShapes) {
+  ShapeTracker tracker({});
+  const auto empty = tracker.Update(PointCloud{}, 0.0);
+  EXPECT_EQ(empty.clusters, 0);
+  EXPECT_EQ(empty.fitted, 0);
+  EXPECT_TRUE(tracker.shapes().empty());
+  PointCloud one;
+  one.points.push_back(Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(tracker.Update(one, 1.0).clusters, 0);
+  EXPECT_TRUE(tracker.shapes().empty());
+}
+
+TEST(ShapeTrackerTest, CollinearClusterIsAFailedFitNotACrash) {
+  PointCloud line;
+  for (int i = 0; i < 100; ++i) line.points.push_back(Eigen::Vector3d(0.5 + 0.002 * i, 0.1, 0.7));
+  ShapeTracker tracker({});
+  const auto summary = tracker.Update(line, 0.0);
+  ASSERT_EQ(summary.clusters, 1);
+  EXPECT_EQ(summary.failed_fits, 1);
+  const TrackedShape& t = tracker.shapes()[0];
+  EXPECT_EQ(t.outcome, FitOutcome::kInvalidInput) << t.fit_message;
+  EXPECT_FALSE(t.has_fit);
+  EXPECT_FALSE(t.missing.enters_planning) << "no fit, no missing surface";
+  EXPECT_TRUE(AllFinite(t));
+  // The next update must not warm-start from the failed start shape.
+  tracker.Update(line, 1.0);
+  EXPECT_FALSE(tracker.shapes()[0].warm_started);
+}
+
+TEST(ShapeTrackerTest, TinyClusterIsTooFewPointsNotACrash) {
+  ShapeCompletionConfig config;
+  config.clustering.min_points = 3;
+  PointCloud tiny;
+  for (int i = 0; i < 5; ++i) {
+    tiny.points.push_back(Eigen::Vector3d(0.002 * i, 0.003 * (i % 2), 0.001 * (i % 3)));
+  }
+  ShapeTracker tracker(config);
+  const auto summary = tracker.Update(tiny, 0.0);
+  ASSERT_EQ(summary.clusters, 1);
+  EXPECT_EQ(tracker.shapes()[0].outcome, FitOutcome::kTooFewPoints);
+  EXPECT_EQ(summary.failed_fits, 1);
+  EXPECT_TRUE(AllFinite(tracker.shapes()[0]));
+}
+
+TEST(ShapeTrackerTest, NaNPointsAreIgnored) {
+  Rng rng(18);
+  PointCloud cloud;
+  Append(SeenSurface(Fruit(GridCenter(0)), 400, rng), &cloud);
+  for (int i = 0; i < 7; ++i) cloud.points.insert(cloud.points.begin() + 10 * i, {kNaN, 0.0, 0.0});
+  ShapeTracker tracker({});
+  const auto summary = tracker.Update(cloud, 0.0);
+  EXPECT_EQ(summary.non_finite_points, 7);
+  ASSERT_EQ(summary.clusters, 1);
+  EXPECT_TRUE(tracker.shapes()[0].has_fit) << tracker.shapes()[0].fit_message;
+  EXPECT_TRUE(AllFinite(tracker.shapes()[0]));
+}
+
+TEST(ShapeCompletionConfigTest, NestedYamlLoadsAndRoundTrips) {
+  const auto config = config::LoadYamlString<ShapeCompletionConfig>(
+      "clustering: {min_points: 20}\nmissing: {num_samples: 300}\nfit: {max_iterations: 50}\n"
+      "active_set_size: 5\n");
+  EXPECT_EQ(config.clustering.min_points, 20);
+  EXPECT_EQ(config.clustering.max_points, 10000) << "absent keys keep their defaults";
+  EXPECT_EQ(config.missing.num_samples, 300);
+  EXPECT_EQ(config.fit.max_iterations, 50);
+  EXPECT_EQ(config.active_set_size, 5);
+  const auto again = config::LoadYamlString<ShapeCompletionConfig>(config::ToYaml(config));
+  EXPECT_EQ(config::ToYaml(again), config::ToYaml(config));
+}
+
+}  // namespace
+}  // namespace nbv::completion

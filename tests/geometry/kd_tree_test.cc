@@ -1,0 +1,56 @@
+#include "core/geometry/kd_tree.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "core/common/rng.h"
+
+namespace nbv {
+namespace {
+
+std::vector<Eigen::Vector3d> RandomPoints(int n, Rng& rng) {
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < n; ++i) points.emplace_back(rng.Uniform(), rng.Uniform(), rng.Uniform());
+  return points;
+}
+
+TEST(KdTreeTest, NearestAgreesWithBruteForce) {
+  Rng rng(1);
+  const auto points = RandomPoints(500, rng);
+  const KdTree tree(points);
+  for (const auto& q : RandomPoints(200, rng)) {
+    size_t best = 0;
+    for (size_t i = 1; i < points.size(); ++i) {
+      if ((points[i] - q).squaredNorm() < (points[best] - q).squaredNorm()) best = i;
+    }
+    size_t index = 0;
+    double distance_sq = 0.0;
+    ASSERT_TRUE(tree.Nearest(q, &index, &distance_sq));
+    EXPECT_EQ(index, best);
+    EXPECT_NEAR(distance_sq, (points[best] - q).squaredNorm(), 1e-15);
+  }
+}
+
+TEST(KdTreeTest, RadiusSearchIsStrictAndComplete) {
+  const std::vector<Eigen::Vector3d> points = {{0, 0, 0}, {0.5, 0, 0}, {1, 0, 0}, {0, 0.2, 0}};
+  const KdTree tree(points);
+  std::vector<size_t> found;
+  tree.RadiusSearch(Eigen::Vector3d::Zero(), 0.5, &found);
+  std::sort(found.begin(), found.end());
+  EXPECT_EQ(found, (std::vector<size_t>{0, 3})) << "the point at exactly 0.5 is outside (strict)";
+}
+
+TEST(KdTreeTest, EmptyTreeFindsNothing) {
+  const KdTree tree({});
+  size_t index = 7;
+  double distance_sq = -1.0;
+  EXPECT_FALSE(tree.Nearest(Eigen::Vector3d::Zero(), &index, &distance_sq));
+  EXPECT_EQ(index, 7u);
+  std::vector<size_t> found = {1};
+  tree.RadiusSearch(Eigen::Vector3d::Zero(), 1.0, &found);
+  EXPECT_TRUE(found.empty());
+}
+
+}  // namespace
+}  // namespace nbv
