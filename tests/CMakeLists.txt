@@ -13,7 +13,7 @@ nbv_add_test(sim_test
     sim/scenario_test.cc
     sim/render_test.cc
   DEPS nbv_sim mujoco::mujoco)
-nbv_add_test(harness_test SOURCES harness/cli_test.cc DEPS nbv_harness)
+nbv_add_test(harness_test SOURCES harness/cli_test.cc harness/reconstruction_test.cc DEPS nbv_harness)
 
 # Dependency rules of DESIGN.md, checked on every test run.
 add_test(NAME lint.include_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint_includes.sh

@@ -1,2 +1,3 @@
-# nbv_config only for config::Range in TsdfConfig::Serialize (header-only use, no yaml-cpp here).
-nbv_add_library(nbv_mapping SOURCES tsdf_map.cc PUBLIC_DEPS nbv_common nbv_geometry nbv_config)
+# nbv_config for config::Range in the Serialize functions (no yaml-cpp is used here).
+nbv_add_library(nbv_mapping SOURCES tsdf_map.cc occupancy_map.cc
+  PUBLIC_DEPS nbv_common nbv_geometry nbv_config PRIVATE_DEPS octomap octomath)

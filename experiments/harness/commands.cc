@@ -12,10 +12,15 @@
 
 #include "core/common/error.h"
 #include "core/common/rng.h"
+#include "core/config/yaml_archive.h"
 #include "core/perception/depth_to_cloud.h"
 #include "core/perception/fruit_mask.h"
+#include "experiments/harness/atomic_file.h"
+#include "experiments/harness/evaluation.h"
 #include "experiments/harness/image_io.h"
 #include "experiments/harness/ply_io.h"
+#include "experiments/harness/reconstruction.h"
+#include "experiments/harness/views.h"
 #include "sim/labels.h"
 #include "sim/renderer.h"
 #include "sim/rgbd_sensor.h"
@@ -164,6 +169,7 @@ const char* kHelp =
     "Commands:\n"
     "  render     render one noisy RGB-D frame from the wrist camera and an overview picture\n"
     "  scenario   print the plants, fruits and ground-truth volumes of a scenario\n"
+    "  reconstruct  map a list of free-flying camera views and complete the fruit shapes\n"
     "  help       this text; `nbvsc <command> --help` for a command's options\n";
 
 const char* kRenderHelp =
@@ -275,6 +281,143 @@ int RunRender(const std::vector<std::string>& args, std::ostream& out) {
   return 0;
 }
 
+const char* kReconstructHelp =
+    "Usage: nbvsc reconstruct --scenario FILE --views FILE [--seed N] [--set key=value]...\n"
+    "                         --out DIR\n"
+    "\n"
+    "Renders each view of the views file from a free-flying camera (the arm stays at home), runs\n"
+    "the pipeline after each one (fruit TSDF, occupancy map, superellipsoid shape completion) and\n"
+    "evaluates it against the ground truth. Simulated plan length advances 1 s per view. Prints a\n"
+    "line per view and writes into DIR:\n"
+    "  views.csv            one row per view: detected fruits, volume accuracy, Chamfer, timings\n"
+    "  fruits.csv           the final state per ground-truth fruit\n"
+    "  tsdf_surface.ply     the TSDF fruit surface cloud\n"
+    "  superellipsoids.ply  the fitted superellipsoids, sampled\n"
+    "Options:\n"
+    "  --scenario FILE   scenario YAML\n"
+    "  --views FILE      views YAML (scenarios/views/scenario1_ring.yaml)\n"
+    "  --seed N          seed of the sensor noise (default 0)\n"
+    "  --set key=value   override a scenario key\n"
+    "  --out DIR         output directory (created)\n";
+
+std::string Fixed(double value, int digits) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << value;
+  return out.str();
+}
+
+int RunReconstruct(const std::vector<std::string>& args, std::ostream& out) {
+  const Options options = ParseOptions(args, 1, {"scenario", "views", "seed", "out"});
+  if (options.help) {
+    out << kReconstructHelp;
+    return 0;
+  }
+  if (!options.positional.empty())
+    throw UsageError("unexpected argument '" + options.positional[0] + "'");
+  const std::string scenario_path = Require(options, "scenario");
+  const std::string views_path = Require(options, "views");
+  const std::string out_dir = Require(options, "out");
+  const std::uint64_t seed =
+      options.values.count("seed") ? ParseSeed(options.values.at("seed")) : 0;
+  const sim::Scenario scenario = sim::LoadScenario(scenario_path, options.overrides);
+  const ViewList views = config::LoadYamlFile<ViewList>(views_path);
+  const ReconstructionConfig config;
+
+  std::error_code error;
+  fs::create_directories(out_dir, error);
+  if (error) throw std::runtime_error(out_dir + ": cannot create directory: " + error.message());
+
+  const auto world = sim::World::Create(scenario);
+  auto renderer = sim::Renderer::Create(*world);
+  sim::RgbdSensor sensor(*world, *renderer);
+  Rng rng(DeriveSeed(seed, "sensor"));
+  const std::vector<FruitTruth> truth = MakeFruitTruth(*world, config.completion.fit);
+  Reconstruction reconstruction(config);
+  const sim::CameraConfig& camera = scenario.config.camera;
+
+  std::string views_csv =
+      "view,x_m,y_m,z_m,fruit_points,surface_points,shapes,detected,fruits,mean_accuracy_fitted,"
+      "mean_accuracy_mesh,mean_center_error_mm,chamfer_reconstruction_to_truth_mm,"
+      "chamfer_truth_to_reconstruction_mm,chamfer_mean_mm,render_ms,tsdf_ms,surface_ms,"
+      "occupancy_ms,completion_ms\n";
+  out << "view  detected  accuracy(fitted / mesh)  Chamfer r->t / t->r mm  shapes\n";
+  Evaluation evaluation;
+  for (size_t i = 0; i < views.views.size(); ++i) {
+    const Pose T_W_C = views.views[i].CameraPose();
+    auto start = Clock::now();
+    const sim::RgbdFrame frame = sensor.Capture(T_W_C, rng);
+    const double render_ms = MillisecondsSince(start);
+    const MaskImage mask = perception::FruitMask(frame.rgb, scenario.config.fruit_mask);
+    const PointCloud cloud =
+        perception::DepthToCloud(frame.depth, frame.intrinsics, T_W_C, camera.min_range_m,
+                                 camera.max_range_m, nullptr, &mask);
+    size_t fruit_points = 0;
+    for (const auto f : cloud.is_fruit) fruit_points += f;
+    const ViewTiming timing = reconstruction.AddView(cloud, T_W_C, static_cast<double>(i + 1));
+    evaluation = Evaluate(truth, reconstruction.Detections());
+    const EvaluationSummary& s = evaluation.summary;
+    const Eigen::Vector3d& p = views.views[i].position_m;
+    views_csv += std::to_string(i) + "," + Fixed(p.x(), 4) + "," + Fixed(p.y(), 4) + "," +
+                 Fixed(p.z(), 4) + "," + std::to_string(fruit_points) + "," +
+                 std::to_string(reconstruction.surface().size()) + "," +
+                 std::to_string(reconstruction.tracker().shapes().size()) + "," +
+                 std::to_string(s.detected) + "," + std::to_string(s.fruits) + "," +
+                 Fixed(s.mean_accuracy_fitted, 4) + "," + Fixed(s.mean_accuracy_mesh, 4) + "," +
+                 Fixed(s.mean_center_error_m * 1e3, 2) + "," +
+                 Fixed(s.mean_chamfer_reconstruction_to_truth_mm, 3) + "," +
+                 Fixed(s.mean_chamfer_truth_to_reconstruction_mm, 3) + "," +
+                 Fixed(s.mean_chamfer_mm, 3) + "," + Fixed(render_ms, 1) + "," +
+                 Fixed(timing.tsdf_ms, 2) + "," + Fixed(timing.surface_ms, 2) + "," +
+                 Fixed(timing.occupancy_ms, 2) + "," + Fixed(timing.completion_ms, 2) + "\n";
+    out << std::setw(4) << i << std::setw(7) << s.detected << "/" << s.fruits << "   "
+        << Fixed(100 * s.mean_accuracy_fitted, 1) << " % / " << Fixed(100 * s.mean_accuracy_mesh, 1)
+        << " %          " << Fixed(s.mean_chamfer_reconstruction_to_truth_mm, 2) << " / "
+        << Fixed(s.mean_chamfer_truth_to_reconstruction_mm, 2) << "          "
+        << reconstruction.tracker().shapes().size() << "   (tsdf " << Fixed(timing.tsdf_ms, 1)
+        << " ms, occupancy " << Fixed(timing.occupancy_ms, 1) << " ms, completion "
+        << Fixed(timing.completion_ms, 1) << " ms)\n";
+  }
+
+  std::string fruits_csv =
+      "fruit_id,plant,matched,center_error_mm,v_detected_ml,v_gt_fitted_ml,v_gt_mesh_ml,"
+      "accuracy_fitted,accuracy_mesh,chamfer_reconstruction_to_truth_mm,"
+      "chamfer_truth_to_reconstruction_mm,chamfer_mean_mm\n";
+  std::vector<std::string> plant_of_fruit;
+  for (const sim::Plant& plant : world->plants()) {
+    for (size_t k = 0; k < plant.fruits.size(); ++k) plant_of_fruit.push_back(plant.name);
+  }
+  for (size_t i = 0; i < evaluation.fruits.size(); ++i) {
+    const FruitEvaluation& e = evaluation.fruits[i];
+    fruits_csv +=
+        std::to_string(e.fruit_id) + "," + plant_of_fruit[i] + "," + (e.matched ? "1" : "0") + "," +
+        Fixed(e.center_error_m * 1e3, 2) + "," + Fixed(e.detected_volume_m3 * 1e6, 2) + "," +
+        Fixed(truth[i].fitted_volume_m3 * 1e6, 2) + "," + Fixed(truth[i].mesh_volume_m3 * 1e6, 2) +
+        "," + Fixed(e.accuracy_fitted, 4) + "," + Fixed(e.accuracy_mesh, 4) + "," +
+        Fixed(e.chamfer_reconstruction_to_truth_mm, 3) + "," +
+        Fixed(e.chamfer_truth_to_reconstruction_mm, 3) + "," + Fixed(e.chamfer_mean_mm, 3) + "\n";
+  }
+  PointCloud shapes;
+  for (const Detection& d : reconstruction.Detections()) {
+    for (const auto& p : d.shape.SampleSurface(500)) {
+      shapes.points.push_back(p);
+      shapes.colors.push_back({230, 120, 30});
+    }
+  }
+  const fs::path dir(out_dir);
+  WriteTextFile((dir / "views.csv").string(), views_csv);
+  WriteTextFile((dir / "fruits.csv").string(), fruits_csv);
+  WritePly((dir / "tsdf_surface.ply").string(), reconstruction.surface());
+  WritePly((dir / "superellipsoids.ply").string(), shapes);
+  const EvaluationSummary& s = evaluation.summary;
+  out << "final: " << s.detected << " of " << s.fruits << " fruits detected, mean volume accuracy "
+      << Fixed(100 * s.mean_accuracy_fitted, 1) << " % (fitted ground truth), "
+      << Fixed(100 * s.mean_accuracy_mesh, 1) << " % (mesh), Chamfer reconstruction->truth "
+      << Fixed(s.mean_chamfer_reconstruction_to_truth_mm, 2) << " mm, truth->reconstruction "
+      << Fixed(s.mean_chamfer_truth_to_reconstruction_mm, 2) << " mm\n"
+      << "wrote " << out_dir << "/{views.csv,fruits.csv,tsdf_surface.ply,superellipsoids.ply}\n";
+  return 0;
+}
+
 int RunScenario(const std::vector<std::string>& args, std::ostream& out) {
   const Options options = ParseOptions(args, 1, {});
   if (options.help) {
@@ -324,7 +467,8 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
     return args.empty() ? 2 : 0;
   }
   const std::map<std::string, std::function<int(const std::vector<std::string>&, std::ostream&)>>
-      commands = {{"render", RunRender}, {"scenario", RunScenario}};
+      commands = {
+          {"render", RunRender}, {"scenario", RunScenario}, {"reconstruct", RunReconstruct}};
   const auto command = commands.find(args[0]);
   if (command == commands.end()) {
     err << "nbvsc: unknown command '" << args[0] << "'\n\n" << kHelp;

@@ -4,11 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <stdexcept>
 #include <vector>
 
 #include "core/common/check.h"
+#include "experiments/harness/atomic_file.h"
 
 namespace nbv::harness {
 namespace {
@@ -49,14 +49,6 @@ std::vector<png_bytep> Rows(const Image<T>& image) {
 }
 
 }  // namespace
-
-std::string TemporaryPathFor(const std::string& path) { return path + ".tmp"; }
-
-void CommitFile(const std::string& temporary, const std::string& path) {
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) throw std::runtime_error(path + ": cannot rename into place: " + error.message());
-}
 
 void WritePngRgb(const std::string& path, const RgbImage& rgb) {
   NBV_CHECK(rgb.channels() == 3);

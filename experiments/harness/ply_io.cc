@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "core/common/check.h"
-#include "experiments/harness/image_io.h"
+#include "experiments/harness/atomic_file.h"
 
 namespace nbv::harness {
 

@@ -114,3 +114,43 @@ TEST(CliTest, ScenarioCommandPrintsFruitsAndVolumes) {
 
 }  // namespace
 }  // namespace nbv::harness
+
+namespace nbv::harness {
+namespace {
+
+std::vector<std::string> CsvLines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(CliTest, ReconstructWritesAViewRowPerViewAndAFruitRowPerFruit) {
+  const std::string dir = "/tmp/nbvsc_cli_reconstruct";
+  fs::remove_all(dir);
+  const CliRun run = Cli({"reconstruct", "--scenario", Repo("scenarios/scenario1.yaml"), "--views",
+                          Repo("tests/data/two_views.yaml"), "--out", dir});
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto views = CsvLines(dir + "/views.csv");
+  ASSERT_EQ(views.size(), 3u) << "header + one row per view";
+  const auto fruits = CsvLines(dir + "/fruits.csv");
+  ASSERT_EQ(fruits.size(), 15u) << "header + the 14 fruits of scenario 1";
+  for (const auto& line : views) EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+  for (const auto& line : fruits) EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+  EXPECT_GT(ReadPly(dir + "/tsdf_surface.ply").size(), 100u) << "the views see fruit";
+  EXPECT_NE(run.out.find("final: "), std::string::npos) << run.out;
+}
+
+TEST(CliTest, ReconstructRejectsABadViewsFile) {
+  const std::string path = "/tmp/nbvsc_cli_bad_views.yaml";
+  std::ofstream(path) << "views:\n  - {position_m: [0, 0, 1], look_at: [0, 1, 1]}\n";
+  const CliRun run = Cli({"reconstruct", "--scenario", Repo("scenarios/scenario1.yaml"), "--views",
+                          path, "--out", "/tmp/nbvsc_cli_unused3"});
+  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(run.err,
+            "nbvsc reconstruct: /tmp/nbvsc_cli_bad_views.yaml:2:29: views[0].look_at: "
+            "unknown key (did you mean 'look_at_m'?)\n");
+}
+
+}  // namespace
+}  // namespace nbv::harness

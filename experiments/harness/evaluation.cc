@@ -1,0 +1,79 @@
+#include "experiments/harness/evaluation.h"
+
+#include "core/metrics/chamfer.h"
+#include "core/metrics/matching.h"
+
+namespace nbv::harness {
+
+std::vector<FruitTruth> MakeFruitTruth(const sim::World& world,
+                                       const completion::FitConfig& fit_config) {
+  std::vector<FruitTruth> truth;
+  for (const sim::Fruit* fruit : world.fruits()) {
+    FruitTruth t;
+    t.id = fruit->id;
+    t.center_W = fruit->center_W;
+    t.mesh_volume_m3 = fruit->volume_m3;
+    t.surface_samples_W = &fruit->surface_samples_W;
+    const completion::FitResult fit =
+        completion::FitSuperellipsoid(fruit->surface_samples_W, fruit->center_W, fit_config);
+    t.fitted = fit.shape;
+    t.fit_outcome = fit.outcome;
+    t.fitted_volume_m3 = fit.shape.Volume();
+    truth.push_back(std::move(t));
+  }
+  return truth;
+}
+
+Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Detection>& detections,
+                    double max_match_distance_m) {
+  Evaluation evaluation;
+  std::vector<Eigen::Vector3d> detected_centers, truth_centers;
+  for (const auto& d : detections) detected_centers.push_back(d.shape.T_W_S.translation());
+  for (const auto& t : truth) truth_centers.push_back(t.center_W);
+  evaluation.fruits.resize(truth.size());
+  for (size_t i = 0; i < truth.size(); ++i) evaluation.fruits[i].fruit_id = truth[i].id;
+
+  EvaluationSummary& s = evaluation.summary;
+  s.fruits = static_cast<int>(truth.size());
+  int chamfers = 0;
+  for (const metrics::Match& match :
+       metrics::GreedyMatch(detected_centers, truth_centers, max_match_distance_m)) {
+    const FruitTruth& t = truth[match.truth];
+    const Detection& d = detections[match.detected];
+    FruitEvaluation& e = evaluation.fruits[match.truth];
+    e.matched = true;
+    e.detection = match.detected;
+    e.center_error_m = match.distance_m;
+    e.detected_volume_m3 = d.shape.Volume();
+    e.accuracy_fitted = metrics::VolumeAccuracy(e.detected_volume_m3, t.fitted_volume_m3);
+    e.accuracy_mesh = metrics::VolumeAccuracy(e.detected_volume_m3, t.mesh_volume_m3);
+    const metrics::ChamferResult chamfer = metrics::Chamfer(d.points_W, *t.surface_samples_W);
+    e.chamfer_valid = chamfer.valid;
+    e.chamfer_reconstruction_to_truth_mm = chamfer.reconstruction_to_truth_mm;
+    e.chamfer_truth_to_reconstruction_mm = chamfer.truth_to_reconstruction_mm;
+    e.chamfer_mean_mm = chamfer.mean_mm;
+    ++s.detected;
+    s.mean_accuracy_fitted += e.accuracy_fitted;
+    s.mean_accuracy_mesh += e.accuracy_mesh;
+    s.mean_center_error_m += e.center_error_m;
+    if (chamfer.valid) {
+      ++chamfers;
+      s.mean_chamfer_reconstruction_to_truth_mm += e.chamfer_reconstruction_to_truth_mm;
+      s.mean_chamfer_truth_to_reconstruction_mm += e.chamfer_truth_to_reconstruction_mm;
+      s.mean_chamfer_mm += e.chamfer_mean_mm;
+    }
+  }
+  if (s.detected > 0) {
+    s.mean_accuracy_fitted /= s.detected;
+    s.mean_accuracy_mesh /= s.detected;
+    s.mean_center_error_m /= s.detected;
+  }
+  if (chamfers > 0) {
+    s.mean_chamfer_reconstruction_to_truth_mm /= chamfers;
+    s.mean_chamfer_truth_to_reconstruction_mm /= chamfers;
+    s.mean_chamfer_mm /= chamfers;
+  }
+  return evaluation;
+}
+
+}  // namespace nbv::harness

@@ -1,0 +1,73 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/completion/superellipsoid_fit.h"
+#include "core/geometry/superellipsoid.h"
+#include "sim/world.h"
+
+namespace nbv::harness {
+
+// Ground truth of one fruit as the evaluator uses it (SPEC section 8).
+struct FruitTruth {
+  int id = 0;
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
+  double mesh_volume_m3 = 0.0;
+  // The paper's protocol: a superellipsoid fitted to the fruit's ground-truth surface.
+  Superellipsoid fitted;
+  double fitted_volume_m3 = 0.0;
+  completion::FitOutcome fit_outcome = completion::FitOutcome::kConverged;
+  const std::vector<Eigen::Vector3d>* surface_samples_W = nullptr;  // owned by the world
+};
+
+// Fits the ground-truth superellipsoids of every fruit of `world` (once per world).
+std::vector<FruitTruth> MakeFruitTruth(const sim::World& world,
+                                       const completion::FitConfig& fit_config);
+
+// One detected fruit: a fitted shape and the reconstructed surface points it was fitted to.
+struct Detection {
+  Superellipsoid shape;
+  std::vector<Eigen::Vector3d> points_W;
+};
+
+// The evaluation of one ground-truth fruit.
+struct FruitEvaluation {
+  int fruit_id = 0;
+  bool matched = false;
+  int detection = -1;
+  double center_error_m = 0.0;
+  double detected_volume_m3 = 0.0;
+  double accuracy_fitted = 0.0;  // against the superellipsoid fitted to the truth (default)
+  double accuracy_mesh = 0.0;    // against the exact mesh volume
+  bool chamfer_valid = false;
+  double chamfer_reconstruction_to_truth_mm = 0.0;  // accuracy (the tables' default)
+  double chamfer_truth_to_reconstruction_mm = 0.0;  // completeness
+  double chamfer_mean_mm = 0.0;
+};
+
+// Summary over the detected fruits (means; 0 when none is detected).
+struct EvaluationSummary {
+  int detected = 0;
+  int fruits = 0;
+  double mean_accuracy_fitted = 0.0;
+  double mean_accuracy_mesh = 0.0;
+  double mean_center_error_m = 0.0;
+  double mean_chamfer_reconstruction_to_truth_mm = 0.0;
+  double mean_chamfer_truth_to_reconstruction_mm = 0.0;
+  double mean_chamfer_mm = 0.0;
+};
+
+struct Evaluation {
+  std::vector<FruitEvaluation> fruits;  // one per ground-truth fruit, by id
+  EvaluationSummary summary;
+};
+
+// Greedy one-to-one matching of detection centres to fruit centres (a fruit is detected if its
+// match lies within max_match_distance_m), then volume accuracy and Chamfer per detected fruit.
+Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Detection>& detections,
+                    double max_match_distance_m = 0.10);
+
+}  // namespace nbv::harness

@@ -1,0 +1,63 @@
+#pragma once
+
+#include <vector>
+
+#include "core/completion/shape_tracker.h"
+#include "core/config/archive.h"
+#include "core/geometry/point_cloud.h"
+#include "core/geometry/pose.h"
+#include "core/mapping/occupancy_map.h"
+#include "core/mapping/tsdf_map.h"
+#include "experiments/harness/evaluation.h"
+
+namespace nbv::harness {
+
+// Mapping and shape completion settings (SPEC sections 3 and 4), SPEC defaults.
+struct ReconstructionConfig {
+  mapping::TsdfConfig tsdf;
+  mapping::OccupancyConfig occupancy;
+  completion::ShapeCompletionConfig completion;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("tsdf", &tsdf);
+    a->Visit("occupancy", &occupancy);
+    a->Visit("completion", &completion);
+  }
+};
+
+// Wall time of each stage of one view, milliseconds.
+struct ViewTiming {
+  double tsdf_ms = 0.0;     // integration of the fruit points
+  double surface_ms = 0.0;  // TSDF surface extraction
+  double occupancy_ms = 0.0;
+  double completion_ms = 0.0;  // clustering, fits and missing surfaces
+};
+
+// What a trial knows about the world: the fruit TSDF, the occupancy map and the tracked shapes.
+// Each executed view goes through AddView, in the SPEC's order: fruit points into the TSDF, the
+// whole cloud into the occupancy map, then shape completion on the TSDF surface.
+class Reconstruction {
+ public:
+  explicit Reconstruction(const ReconstructionConfig& config);
+
+  // `cloud_W` is the view's world-frame cloud with per-point fruit flags; T_W_C the camera pose;
+  // plan_length_s the simulated time so far (drives the inactive-set refits).
+  ViewTiming AddView(const PointCloud& cloud_W, const Pose& T_W_C, double plan_length_s);
+
+  const mapping::TsdfMap& tsdf() const { return tsdf_; }
+  const mapping::OccupancyMap& occupancy() const { return occupancy_; }
+  const completion::ShapeTracker& tracker() const { return tracker_; }
+  const PointCloud& surface() const { return surface_; }
+
+  // The fitted shapes with the surface points they were fitted to (for evaluation).
+  std::vector<Detection> Detections() const;
+
+ private:
+  mapping::TsdfMap tsdf_;
+  mapping::OccupancyMap occupancy_;
+  completion::ShapeTracker tracker_;
+  PointCloud surface_;
+};
+
+}  // namespace nbv::harness
