@@ -2,6 +2,8 @@
 
 // Small worlds for the sim tests, written inline (DESIGN: sim tests use tiny inline models).
 
+#include <unistd.h>
+
 #include <fstream>
 #include <string>
 
@@ -21,9 +23,10 @@ inline Scenario InlineScenario(const std::string& name, const std::string& yaml)
   return LoadScenario(path);
 }
 
-// The static arm and a floor, nothing else; all noise off.
+// The static arm and a floor, nothing else; all noise off. Several tests use it and CTest runs
+// them in parallel processes, so each process writes its own file.
 inline Scenario BareStaticScenario(const std::string& extra = "") {
-  return InlineScenario("bare_static",
+  return InlineScenario("bare_static_" + std::to_string(getpid()),
                         "arm: {mount: static, mount_urdf: ur5e/static_mount.urdf}\n"
                         "noise:\n  gaussian: {enabled: false}\n  salt_pepper: {enabled: false}\n"
                         "  shadowing: {enabled: false}\n" +
