@@ -12,6 +12,19 @@
 namespace nbv::completion {
 namespace {
 
+// At most `max_points` of `points` (all when max_points is 0 or not exceeded), taken at evenly
+// spaced indices so the subset spreads like the whole (the TSDF surface comes in spatial order).
+std::vector<Eigen::Vector3d> StridedSubset(const std::vector<Eigen::Vector3d>& points,
+                                           int max_points) {
+  if (max_points <= 0 || points.size() <= static_cast<size_t>(max_points)) return points;
+  std::vector<Eigen::Vector3d> subset;
+  subset.reserve(max_points);
+  for (int i = 0; i < max_points; ++i) {
+    subset.push_back(points[static_cast<size_t>(i) * points.size() / max_points]);
+  }
+  return subset;
+}
+
 bool IsUsable(FitOutcome outcome) {
   return outcome == FitOutcome::kConverged || outcome == FitOutcome::kNoConvergence;
 }
@@ -148,7 +161,9 @@ ShapeTracker::UpdateSummary ShapeTracker::Update(const PointCloud& surface_W,
           EstimateNormals(shape.points_W, config_.normal_radius_m);
       shape.center_estimate_W = EstimateCenter(shape.points_W, normals, config_.center_lambda);
       const bool warm = shape.has_fit;
-      const FitResult fit = FitSuperellipsoid(shape.points_W, shape.center_estimate_W, config_.fit,
+      const std::vector<Eigen::Vector3d> fit_points =
+          StridedSubset(shape.points_W, config_.max_fit_points);
+      const FitResult fit = FitSuperellipsoid(fit_points, shape.center_estimate_W, config_.fit,
                                               warm ? &shape.shape : nullptr);
       shape.has_fit = IsUsable(fit.outcome);
       shape.shape = fit.shape;
@@ -156,7 +171,7 @@ ShapeTracker::UpdateSummary ShapeTracker::Update(const PointCloud& surface_W,
       shape.fit_message = fit.message;
       shape.fit_iterations = fit.iterations;
       shape.warm_started = warm;
-      shape.fit_points = static_cast<int>(shape.points_W.size());
+      shape.fit_points = static_cast<int>(fit_points.size());
       shape.last_fit_plan_length_s = plan_length_s;
       ++shape.fits;
       shape.fitted_this_update = true;

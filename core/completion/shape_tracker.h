@@ -31,6 +31,10 @@ struct ShapeCompletionConfig {
   // A new cluster keeps the id of a previous shape whose cluster centroid or fitted centre is
   // within this distance of the new cluster's centroid.
   double association_distance_m = 0.03;
+  // The fit uses at most this many of a cluster's points, an evenly strided subset (0 = all). The
+  // fit's cost is linear in the points and a 1000-3000 point TSDF cluster is oversampled for 12
+  // parameters; normals, centre estimate and missing surfaces always use every point.
+  int max_fit_points = 0;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -42,6 +46,9 @@ struct ShapeCompletionConfig {
     a->Visit("active_set_size", &active_set_size, config::Range::NonNegative());
     a->Visit("inactive_refit_interval_s", &inactive_refit_interval_s, config::Range::NonNegative());
     a->Visit("association_distance_m", &association_distance_m, config::Range::NonNegative());
+    a->Visit("max_fit_points", &max_fit_points, config::Range::NonNegative());
+    a->Require(max_fit_points == 0 || max_fit_points >= 10, "max_fit_points",
+               "must be 0 (all points) or at least 10");
   }
 };
 

@@ -282,8 +282,8 @@ int RunRender(const std::vector<std::string>& args, std::ostream& out) {
 }
 
 const char* kReconstructHelp =
-    "Usage: nbvsc reconstruct --scenario FILE --views FILE [--seed N] [--set key=value]...\n"
-    "                         --out DIR\n"
+    "Usage: nbvsc reconstruct --scenario FILE --views FILE [--config FILE] [--seed N]\n"
+    "                         [--set key=value]... --out DIR\n"
     "\n"
     "Renders each view of the views file from a free-flying camera (the arm stays at home), runs\n"
     "the pipeline after each one (fruit TSDF, occupancy map, superellipsoid shape completion) and\n"
@@ -296,6 +296,8 @@ const char* kReconstructHelp =
     "Options:\n"
     "  --scenario FILE   scenario YAML\n"
     "  --views FILE      views YAML (scenarios/views/scenario1_ring.yaml)\n"
+    "  --config FILE     mapping and shape-completion settings (keys tsdf, occupancy,\n"
+    "                    completion; absent keys keep the SPEC defaults)\n"
     "  --seed N          seed of the sensor noise (default 0)\n"
     "  --set key=value   override a scenario key\n"
     "  --out DIR         output directory (created)\n";
@@ -307,7 +309,7 @@ std::string Fixed(double value, int digits) {
 }
 
 int RunReconstruct(const std::vector<std::string>& args, std::ostream& out) {
-  const Options options = ParseOptions(args, 1, {"scenario", "views", "seed", "out"});
+  const Options options = ParseOptions(args, 1, {"scenario", "views", "config", "seed", "out"});
   if (options.help) {
     out << kReconstructHelp;
     return 0;
@@ -321,7 +323,10 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out) {
       options.values.count("seed") ? ParseSeed(options.values.at("seed")) : 0;
   const sim::Scenario scenario = sim::LoadScenario(scenario_path, options.overrides);
   const ViewList views = config::LoadYamlFile<ViewList>(views_path);
-  const ReconstructionConfig config;
+  const ReconstructionConfig config =
+      options.values.count("config")
+          ? config::LoadYamlFile<ReconstructionConfig>(options.values.at("config"))
+          : ReconstructionConfig{};
 
   std::error_code error;
   fs::create_directories(out_dir, error);

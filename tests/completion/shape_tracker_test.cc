@@ -343,3 +343,33 @@ TEST(ShapeCompletionConfigTest, NestedYamlLoadsAndRoundTrips) {
 
 }  // namespace
 }  // namespace nbv::completion
+
+namespace nbv::completion {
+namespace {
+
+TEST(ShapeTrackerFitSubsetTest, FitUsesAtMostMaxFitPointsAndStillRecoversTheShape) {
+  Rng rng(21);
+  const Superellipsoid truth = Fruit(Eigen::Vector3d(0.3, 0.6, 0.4), 0.04);
+  PointCloud scan;
+  Append(SeenSurface(truth, 2400, rng), &scan);
+  ShapeCompletionConfig config;
+  config.max_fit_points = 300;
+  ShapeTracker subset(config);
+  subset.Update(scan, 0.0);
+  ShapeTracker all({});
+  all.Update(scan, 0.0);
+  ASSERT_EQ(subset.shapes().size(), 1u);
+  ASSERT_EQ(all.shapes().size(), 1u);
+  const TrackedShape& s = subset.shapes()[0];
+  const TrackedShape& a = all.shapes()[0];
+  ASSERT_TRUE(s.has_fit) << s.fit_message;
+  EXPECT_EQ(s.fit_points, 300);
+  EXPECT_EQ(a.fit_points, static_cast<int>(a.points_W.size())) << "0 means every point";
+  EXPECT_EQ(s.points_W.size(), a.points_W.size()) << "the shape keeps all its points";
+  EXPECT_LT((s.shape.center_W() - truth.center_W()).norm(), 0.003);
+  EXPECT_NEAR(s.shape.Volume() / a.shape.Volume(), 1.0, 0.03)
+      << "a 300-point subset fits about the same shape as all " << a.points_W.size();
+}
+
+}  // namespace
+}  // namespace nbv::completion

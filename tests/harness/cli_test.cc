@@ -154,3 +154,21 @@ TEST(CliTest, ReconstructRejectsABadViewsFile) {
 
 }  // namespace
 }  // namespace nbv::harness
+
+namespace nbv::harness {
+namespace {
+
+TEST(CliTest, ReconstructRejectsABadConfigFile) {
+  const std::string path = "/tmp/nbvsc_cli_bad_reconstruction.yaml";
+  std::ofstream(path) << "completion:\n  max_fit_points: 5\n";
+  const CliRun run =
+      Cli({"reconstruct", "--scenario", Repo("scenarios/scenario1.yaml"), "--views",
+           Repo("tests/data/two_views.yaml"), "--config", path, "--out", "/tmp/nbvsc_cli_unused4"});
+  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(run.err,
+            "nbvsc reconstruct: /tmp/nbvsc_cli_bad_reconstruction.yaml:2:19: "
+            "completion.max_fit_points: must be 0 (all points) or at least 10\n");
+}
+
+}  // namespace
+}  // namespace nbv::harness
