@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package nbvsc needs to build, test and run. Idempotent; run as root.
+# PCL (libpcl-dev, ~400 packages and 1.1 GB) is not listed: neighbour searches, clustering and
+# normals use nanoflann (core/geometry/kd_tree.h).
 set -euo pipefail
 
 packages=(
   cmake ninja-build pkg-config g++ make git ca-certificates
   libmujoco-dev libosmesa6-dev libgl-dev libopengl-dev libegl-dev libqhull-dev
   libeigen3-dev liboctomap-dev libceres-dev libompl-dev liburdfdom-dev libyaml-cpp-dev
-  libpcl-dev libnanoflann-dev libpng-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libnanoflann-dev libpng-dev libgtest-dev libgmock-dev libbenchmark-dev
   clang-format
 )
 
