@@ -6,7 +6,7 @@
 namespace nbv::config {
 
 bool Range::Contains(double x) const {
-  if (std::isnan(x)) return false;
+  if (!std::isfinite(x)) return false;  // no config value is infinite
   if (lo_open ? !(x > lo) : !(x >= lo)) return false;
   if (hi_open ? !(x < hi) : !(x <= hi)) return false;
   return true;

@@ -24,6 +24,7 @@ struct Range {
   static Range Closed(double lo, double hi) { return {lo, hi}; }
   static Range AtLeast(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
 
+  // False for NaN and infinities, whatever the bounds.
   bool Contains(double x) const;
   std::string Describe() const;  // e.g. "> 0" or "in [0.02, 0.15]"
 };

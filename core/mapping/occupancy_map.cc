@@ -13,6 +13,7 @@
 #include <octomap/OccupancyOcTreeBase.h>
 
 #include "core/common/check.h"
+#include "core/config/config_check.h"
 
 namespace nbv::mapping {
 namespace {
@@ -437,48 +438,6 @@ class RoiIndex {
   std::vector<Eigen::Vector3d> centers_W_;
 };
 
-// Validates a config against the ranges of its Serialize (one field list for load and check).
-class RangeChecker final : public config::Archive {
- public:
-  void Visit(std::string_view key, double* value, const config::Range& range) override {
-    Check(range.Contains(*value), key, "must be " + range.Describe());
-  }
-  void Visit(std::string_view key, int* value, const config::Range& range) override {
-    Check(range.Contains(*value), key, "must be " + range.Describe());
-  }
-  void Visit(std::string_view, std::uint64_t*) override {}
-  void Visit(std::string_view, bool*) override {}
-  void Visit(std::string_view, std::string*) override {}
-  void Visit(std::string_view key, Eigen::Vector3d* value, const config::Range& range) override {
-    for (int i = 0; i < 3; ++i)
-      Check(range.Contains((*value)[i]), key, "must be " + range.Describe());
-  }
-  void Visit(std::string_view key, std::vector<double>* value,
-             const config::Range& range) override {
-    for (const double v : *value) Check(range.Contains(v), key, "must be " + range.Describe());
-  }
-  void VisitChoice(std::string_view, std::string*, const std::vector<std::string>&) override {}
-  using config::Archive::Visit;
-  void Require(bool ok, std::string_view key, const std::string& what) override {
-    Check(ok, key, what);
-  }
-
- protected:
-  bool BeginMap(std::string_view) override { return true; }
-  void EndMap() override {}
-  bool BeginList(std::string_view, size_t*) override { return true; }
-  void BeginItem(size_t) override {}
-  void EndItem() override {}
-  void EndList() override {}
-
- private:
-  static void Check(bool ok, std::string_view key, const std::string& what) {
-    if (ok) return;
-    const std::string message = "OccupancyConfig." + std::string(key) + " " + what;
-    NBV_CHECK_MSG(ok, message.c_str());
-  }
-};
-
 RoiOcTree::Rules MakeRules(const OccupancyConfig& c) {
   RoiOcTree::Rules rules;
   const float hit = static_cast<float>(Logit(c.prob_hit));
@@ -627,8 +586,7 @@ struct OccupancyMap::Impl {
 };
 
 OccupancyMap::OccupancyMap(const OccupancyConfig& config) : config_(config) {
-  RangeChecker checker;
-  config_.Serialize(&checker);
+  config::CheckConfig(config_, "OccupancyConfig");
   impl_ = std::make_unique<Impl>(config_);
 }
 

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/common/check.h"
+#include "core/config/config_check.h"
 
 namespace nbv::mapping {
 namespace {
@@ -133,19 +134,7 @@ TsdfMap& TsdfMap::operator=(const TsdfMap& other) {
 }
 
 TsdfMap::TsdfMap(const TsdfConfig& config) : config_(config) {
-  NBV_CHECK_MSG(std::isfinite(config_.voxel_size_m) && config_.voxel_size_m > 0.0,
-                "voxel_size_m must be > 0");
-  NBV_CHECK_MSG(config_.block_size_voxels >= 1 && config_.block_size_voxels <= 128,
-                "block_size_voxels must be in [1, 128]");
-  NBV_CHECK_MSG(config_.truncation_voxels >= 1.0 && config_.truncation_voxels <= 50.0,
-                "truncation_voxels must be in [1, 50]");
-  NBV_CHECK_MSG(std::isfinite(config_.max_weight) && config_.max_weight > 0.0,
-                "max_weight must be > 0");
-  NBV_CHECK_MSG(
-      config_.min_weight_for_surface >= 0.0 && config_.min_weight_for_surface <= config_.max_weight,
-      "min_weight_for_surface must be in [0, max_weight]");
-  NBV_CHECK_MSG(std::isfinite(config_.max_range_m) && config_.max_range_m > 0.0,
-                "max_range_m must be finite and > 0");
+  config::CheckConfig(config_, "TsdfConfig");
 }
 
 TsdfMap::Index3 TsdfMap::GlobalVoxelIndex(const Eigen::Vector3d& p_W) const {

@@ -174,3 +174,31 @@ TEST(YamlArchiveTest, LocateFindsNestedListKeys) {
 
 }  // namespace
 }  // namespace nbv::config
+
+#include "core/config/config_check.h"
+
+namespace nbv::config {
+namespace {
+
+TEST(ConfigCheckTest, ValidConfigPasses) { CheckConfig(Outer{}, "Outer"); }
+
+TEST(ConfigCheckDeathTest, RangeViolationNamesTheKeyPath) {
+  Outer bad;
+  bad.inner.voxel_size_m = 0.0;
+  EXPECT_DEATH(CheckConfig(bad, "Outer"), "Outer.inner.voxel_size_m must be > 0");
+}
+
+TEST(ConfigCheckDeathTest, RequireRuleIsChecked) {
+  Outer bad;
+  bad.lo = 2.0;
+  EXPECT_DEATH(CheckConfig(bad, "Outer"), "Outer.hi must be > lo");
+}
+
+TEST(RangeTest, InfinityIsNeverInRange) {
+  EXPECT_FALSE(Range::Positive().Contains(std::numeric_limits<double>::infinity()));
+  EXPECT_FALSE(Range{}.Contains(-std::numeric_limits<double>::infinity()));
+  EXPECT_TRUE(Range{}.Contains(1e300));
+}
+
+}  // namespace
+}  // namespace nbv::config
