@@ -1,6 +1,5 @@
 #include "experiments/harness/commands.h"
 
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -12,6 +11,7 @@
 
 #include "core/common/error.h"
 #include "core/common/rng.h"
+#include "core/common/timer.h"
 #include "core/config/yaml_archive.h"
 #include "core/perception/depth_to_cloud.h"
 #include "core/perception/fruit_mask.h"
@@ -31,11 +31,6 @@ namespace nbv::harness {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-double MillisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // Bad command-line usage: reported like bad input.
 struct UsageError : InputError {
@@ -213,9 +208,9 @@ int RunRender(const std::vector<std::string>& args, std::ostream& out) {
       options.values.count("seed") ? ParseSeed(options.values.at("seed")) : 0;
 
   const sim::Scenario scenario = sim::LoadScenario(scenario_path, options.overrides);
-  auto start = Clock::now();
+  Stopwatch stopwatch;
   const auto world = sim::World::Create(scenario);
-  const double world_ms = MillisecondsSince(start);
+  const double world_ms = stopwatch.ElapsedMs();
   const Eigen::VectorXd q = options.values.count("joints")
                                 ? ParseJoints(options.values.at("joints"), *world)
                                 : world->HomeJoints();
@@ -224,16 +219,16 @@ int RunRender(const std::vector<std::string>& args, std::ostream& out) {
   fs::create_directories(out_dir, error);
   if (error) throw std::runtime_error(out_dir + ": cannot create directory: " + error.message());
 
-  start = Clock::now();
+  stopwatch.Restart();
   auto renderer = sim::Renderer::Create(*world);
-  const double renderer_ms = MillisecondsSince(start);
+  const double renderer_ms = stopwatch.ElapsedMs();
   renderer->SetJoints(q);
   sim::RgbdSensor sensor(*world, *renderer);
   Rng rng(DeriveSeed(seed, "sensor"));
   const Pose T_W_C = world->CameraPose(q);
-  start = Clock::now();
+  stopwatch.Restart();
   const sim::RgbdFrame frame = sensor.Capture(T_W_C, rng, /*with_labels=*/true);
-  const double frame_ms = MillisecondsSince(start);
+  const double frame_ms = stopwatch.ElapsedMs();
 
   const MaskImage mask = perception::FruitMask(frame.rgb, scenario.config.fruit_mask);
   const sim::CameraConfig& camera = scenario.config.camera;
@@ -349,9 +344,9 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out) {
   Evaluation evaluation;
   for (size_t i = 0; i < views.views.size(); ++i) {
     const Pose T_W_C = views.views[i].CameraPose();
-    auto start = Clock::now();
+    Stopwatch stopwatch;
     const sim::RgbdFrame frame = sensor.Capture(T_W_C, rng);
-    const double render_ms = MillisecondsSince(start);
+    const double render_ms = stopwatch.ElapsedMs();
     const MaskImage mask = perception::FruitMask(frame.rgb, scenario.config.fruit_mask);
     const PointCloud cloud =
         perception::DepthToCloud(frame.depth, frame.intrinsics, T_W_C, camera.min_range_m,

@@ -1,17 +1,8 @@
 #include "experiments/harness/reconstruction.h"
 
-#include <chrono>
+#include "core/common/timer.h"
 
 namespace nbv::harness {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double MillisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-}  // namespace
 
 Reconstruction::Reconstruction(const ReconstructionConfig& config)
     : tsdf_(config.tsdf), occupancy_(config.occupancy), tracker_(config.completion) {}
@@ -23,23 +14,23 @@ ViewTiming Reconstruction::AddView(const PointCloud& cloud_W, const Pose& T_W_C,
   for (size_t i = 0; i < cloud_W.size(); ++i) {
     if (!cloud_W.is_fruit.empty() && cloud_W.is_fruit[i]) fruit_W.push_back(cloud_W.points[i]);
   }
-  auto start = Clock::now();
+  Stopwatch stopwatch;
   tsdf_.Integrate(fruit_W, T_W_C);
-  timing.tsdf_ms = MillisecondsSince(start);
+  timing.tsdf_ms = stopwatch.ElapsedMs();
 
-  start = Clock::now();
+  stopwatch.Restart();
   std::vector<std::uint8_t> flags = cloud_W.is_fruit;
   flags.resize(cloud_W.size(), 0);
   occupancy_.Insert(cloud_W.points, flags, T_W_C.translation());
-  timing.occupancy_ms = MillisecondsSince(start);
+  timing.occupancy_ms = stopwatch.ElapsedMs();
 
-  start = Clock::now();
+  stopwatch.Restart();
   surface_ = tsdf_.ExtractSurface();
-  timing.surface_ms = MillisecondsSince(start);
+  timing.surface_ms = stopwatch.ElapsedMs();
 
-  start = Clock::now();
+  stopwatch.Restart();
   tracker_.Update(surface_, plan_length_s);
-  timing.completion_ms = MillisecondsSince(start);
+  timing.completion_ms = stopwatch.ElapsedMs();
   return timing;
 }
 
