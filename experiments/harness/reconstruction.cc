@@ -19,9 +19,7 @@ ViewTiming Reconstruction::AddView(const PointCloud& cloud_W, const Pose& T_W_C,
   timing.tsdf_ms = stopwatch.ElapsedMs();
 
   stopwatch.Restart();
-  std::vector<std::uint8_t> flags = cloud_W.is_fruit;
-  flags.resize(cloud_W.size(), 0);
-  occupancy_.Insert(cloud_W.points, flags, T_W_C.translation());
+  occupancy_.Insert(cloud_W, T_W_C.translation());
   timing.occupancy_ms = stopwatch.ElapsedMs();
 
   stopwatch.Restart();
