@@ -70,7 +70,12 @@ struct YamlReader::Impl {
   [[noreturn]] void Fail(const YAML::Node& at, const std::string& message) const {
     const YAML::Mark mark = at.Mark();
     for (const auto& path : override_paths) {
-      if (message.compare(0, path.size(), path) == 0) {
+      // The override's own key or a key below it ("a.b" covers "a.b: ..." and "a.b.c ..."), not
+      // a sibling that merely shares the prefix ("a.bc").
+      const bool covers = message.compare(0, path.size(), path) == 0 &&
+                          (message.size() == path.size() ||
+                           std::string(":. [").find(message[path.size()]) != std::string::npos);
+      if (covers) {
         throw InputError(Where(file + " (--set)") + message);
       }
     }

@@ -150,6 +150,19 @@ TEST(YamlArchiveTest, OverridesGoThroughTheStrictLoader) {
   }
 }
 
+TEST(YamlArchiveTest, FileErrorNextToAnOverrideKeepsItsLine) {
+  // An override of "h" must not turn the file's own "hi" error into a --set error.
+  auto reader = YamlReader::FromString("lo: 0\nhi: -1\n", "test.yaml");
+  reader->Override("h", "5");  // a prefix of "hi", not "hi" itself
+  Outer o;
+  try {
+    o.Serialize(reader.get());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "test.yaml:2:5: hi: must be > lo");
+  }
+}
+
 TEST(YamlArchiveTest, WriterOutputReadsBackIdentically) {
   Outer o;
   o.count = 9;
