@@ -7,14 +7,15 @@
 #include <utility>
 
 #include <ceres/autodiff_cost_function.h>
+#include <ceres/cost_function.h>
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
-#include <ceres/rotation.h>
 #include <ceres/solver.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
 #include "core/common/check.h"
+#include "core/completion/radial_residual.h"
 
 namespace nbv::completion {
 namespace {
@@ -29,41 +30,42 @@ constexpr double kNormEpsilon = 1e-18;
 // Constant inside both priors' square roots (baseline).
 constexpr double kPriorOffset = 0.001;
 
-template <typename T>
-T SafeAbsPow(const T& u, const T& k) {
-  using std::pow;
-  return pow(u * u + T(kPowEpsilon), T(0.5) * k);
-}
-
 // Parameter blocks: shape = (a, b, c, e1, e2), t = centre (3), q = rotation S -> W as a unit
 // quaternion (w, x, y, z), Ceres' order.
 enum ShapeIndex { kA = 0, kB = 1, kC = 2, kE1 = 3, kE2 = 4, kShapeSize = 5 };
 
-struct RadialResidual {
-  explicit RadialResidual(const Eigen::Vector3d& p) : p_W(p) {}
+// Every point's radial residual as one block with analytic derivatives (internal::RadialResidual):
+// the autodiff version it replaces spent ~2 us per point and iteration in 12-wide jets of pow().
+class RadialCost : public ceres::CostFunction {
+ public:
+  explicit RadialCost(const std::vector<Eigen::Vector3d>& points_W) : points_W_(points_W) {
+    set_num_residuals(static_cast<int>(points_W_.size()));
+    *mutable_parameter_block_sizes() = {kShapeSize, 3, 4};
+  }
 
-  template <typename T>
-  bool operator()(const T* shape, const T* t, const T* q, T* residual) const {
-    using std::pow;
-    using std::sqrt;
-    const T d[3] = {T(p_W.x()) - t[0], T(p_W.y()) - t[1], T(p_W.z()) - t[2]};
-    const T q_inverse[4] = {q[0], -q[1], -q[2], -q[3]};
-    T p_S[3];
-    ceres::QuaternionRotatePoint(q_inverse, d, p_S);  // p_S = R^T (p_W - t)
-    const T& e1 = shape[kE1];
-    const T& e2 = shape[kE2];
-    const T xy_exponent = T(2.0) / e2;
-    const T xy =
-        SafeAbsPow(p_S[0] / shape[kA], xy_exponent) + SafeAbsPow(p_S[1] / shape[kB], xy_exponent);
-    const T f = pow(xy, e2 / e1) + SafeAbsPow(p_S[2] / shape[kC], T(2.0) / e1);
-    const T norm = sqrt(p_S[0] * p_S[0] + p_S[1] * p_S[1] + p_S[2] * p_S[2] + T(kNormEpsilon));
-    // Signed: the square equals the baseline's ||p|| * |1 - F^(-e1/2)| squared, and the signed
-    // form is smooth across the surface.
-    residual[0] = norm * (T(1.0) - pow(f, T(-0.5) * e1));
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double* shape = parameters[0];
+    const double* t = parameters[1];
+    const double* q = parameters[2];
+    double d_shape[kShapeSize];
+    double d_t[3];
+    double d_q[4];
+    const bool want = jacobians != nullptr;
+    for (size_t i = 0; i < points_W_.size(); ++i) {
+      residuals[i] = internal::RadialResidual(points_W_[i], shape, t, q, want ? d_shape : nullptr,
+                                              want ? d_t : nullptr, want ? d_q : nullptr);
+      if (!std::isfinite(residuals[i])) return false;
+      if (!want) continue;
+      if (jacobians[0] != nullptr) std::copy(d_shape, d_shape + kShapeSize, jacobians[0] + i * 5);
+      if (jacobians[1] != nullptr) std::copy(d_t, d_t + 3, jacobians[1] + i * 3);
+      if (jacobians[2] != nullptr) std::copy(d_q, d_q + 4, jacobians[2] + i * 4);
+    }
     return true;
   }
 
-  Eigen::Vector3d p_W;
+ private:
+  const std::vector<Eigen::Vector3d>& points_W_;  // outlives the problem (FitSuperellipsoid)
 };
 
 struct CenterPrior {
@@ -233,11 +235,7 @@ FitResult FitSuperellipsoid(const std::vector<Eigen::Vector3d>& points_W,
   start = ToShape(shape, t, q);
 
   ceres::Problem problem;
-  for (const auto& p : points_W) {
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<RadialResidual, 1, kShapeSize, 3, 4>(new RadialResidual(p)),
-        nullptr, shape, t, q);
-  }
+  problem.AddResidualBlock(new RadialCost(points_W), nullptr, shape, t, q);
   // priors_per_point: the baseline's n copies of each prior, as one block of weight w * sqrt(n).
   const double prior_scale =
       config.priors_per_point ? std::sqrt(static_cast<double>(points_W.size())) : 1.0;
@@ -336,4 +334,84 @@ Eigen::Vector3d EstimateCenter(const std::vector<Eigen::Vector3d>& points,
   return mean + offset;
 }
 
+namespace internal {
+
+double RadialResidual(const Eigen::Vector3d& p_W, const double* shape, const double* t,
+                      const double* q, double* d_shape, double* d_t, double* d_q) {
+  // R(q) / |q|^2 is the rotation of q / |q| (what Ceres' QuaternionRotatePoint applies).
+  const double w = q[0], qx = q[1], qy = q[2], qz = q[3];
+  const double s = w * w + qx * qx + qy * qy + qz * qz;
+  Eigen::Matrix3d R_unnormalised;
+  R_unnormalised << w * w + qx * qx - qy * qy - qz * qz, 2 * (qx * qy - w * qz),
+      2 * (qx * qz + w * qy), 2 * (qx * qy + w * qz), w * w - qx * qx + qy * qy - qz * qz,
+      2 * (qy * qz - w * qx), 2 * (qx * qz - w * qy), 2 * (qy * qz + w * qx),
+      w * w - qx * qx - qy * qy + qz * qz;
+  const Eigen::Matrix3d R = R_unnormalised / s;
+  const Eigen::Vector3d d = p_W - Eigen::Vector3d(t[0], t[1], t[2]);
+  const Eigen::Vector3d u = R.transpose() * d;  // p_S
+
+  const double a = shape[kA], b = shape[kB], c = shape[kC], e1 = shape[kE1], e2 = shape[kE2];
+  const double x = u.x() / a, y = u.y() / b, z = u.z() / c;
+  const double sx = x * x + kPowEpsilon, sy = y * y + kPowEpsilon, sz = z * z + kPowEpsilon;
+  // Powers as exp(k log u): the logarithms are needed for the exponent derivatives anyway.
+  const double log_sx = std::log(sx), log_sy = std::log(sy), log_sz = std::log(sz);
+  const double X = std::exp(log_sx / e2);
+  const double Y = std::exp(log_sy / e2);
+  const double Z = std::exp(log_sz / e1);
+  const double xy = X + Y;
+  const double log_xy = std::log(xy);
+  const double k = e2 / e1;
+  const double P = std::exp(k * log_xy);
+  const double f = P + Z;
+  const double log_f = std::log(f);
+  const double g = std::exp(-0.5 * e1 * log_f);
+  const double n = std::sqrt(u.squaredNorm() + kNormEpsilon);
+  const double r = n * (1.0 - g);
+  if (d_shape == nullptr && d_t == nullptr && d_q == nullptr) return r;
+
+  const double dr_df = n * 0.5 * e1 * g / f;
+  const double dP_dxy = k * P / xy;
+  const double dX_dx = 2.0 * x / e2 * X / sx;
+  const double dY_dy = 2.0 * y / e2 * Y / sy;
+  const double dZ_dz = 2.0 * z / e1 * Z / sz;
+  // dr/du: through ||u|| and through F.
+  const Eigen::Vector3d dr_du =
+      (1.0 - g) / n * u +
+      dr_df * Eigen::Vector3d(dP_dxy * dX_dx / a, dP_dxy * dY_dy / b, dZ_dz / c);
+  if (d_shape != nullptr) {
+    d_shape[kA] = dr_df * dP_dxy * dX_dx * (-x / a);
+    d_shape[kB] = dr_df * dP_dxy * dY_dy * (-y / b);
+    d_shape[kC] = dr_df * dZ_dz * (-z / c);
+    const double dP_de1 = P * log_xy * (-e2 / (e1 * e1));
+    const double dZ_de1 = Z * log_sz * (-1.0 / (e1 * e1));
+    const double dg_de1 = g * log_f * -0.5;  // through the exponent -e1/2 only
+    d_shape[kE1] = dr_df * (dP_de1 + dZ_de1) - n * dg_de1;
+    const double dX_de2 = X * log_sx * (-1.0 / (e2 * e2));
+    const double dY_de2 = Y * log_sy * (-1.0 / (e2 * e2));
+    d_shape[kE2] = dr_df * (P * log_xy / e1 + dP_dxy * (dX_de2 + dY_de2));
+  }
+  if (d_t != nullptr) {
+    const Eigen::Vector3d dr_dt = -(R * dr_du);
+    d_t[0] = dr_dt.x();
+    d_t[1] = dr_dt.y();
+    d_t[2] = dr_dt.z();
+  }
+  if (d_q != nullptr) {
+    // r depends on q through u = (R(q) / s)^T d: dr/dq_k = d^T (dR/dq_k / s - 2 q_k R / s^2) dr/du.
+    const Eigen::Vector3d v = dr_du;
+    Eigen::Matrix3d dR_dw, dR_dx, dR_dy, dR_dz;
+    dR_dw << w, -qz, qy, qz, w, -qx, -qy, qx, w;
+    dR_dx << qx, qy, qz, qy, -qx, -w, qz, w, -qx;
+    dR_dy << -qy, qx, w, qx, qy, qz, -w, qz, -qy;
+    dR_dz << -qz, -w, qx, w, -qz, qy, qx, qy, qz;
+    const double radial = d.dot(R * v) / s;  // d^T R(q) v / s^2
+    d_q[0] = 2.0 * d.dot(dR_dw * v) / s - 2.0 * w * radial;
+    d_q[1] = 2.0 * d.dot(dR_dx * v) / s - 2.0 * qx * radial;
+    d_q[2] = 2.0 * d.dot(dR_dy * v) / s - 2.0 * qy * radial;
+    d_q[3] = 2.0 * d.dot(dR_dz * v) / s - 2.0 * qz * radial;
+  }
+  return r;
+}
+
+}  // namespace internal
 }  // namespace nbv::completion

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/common/rng.h"
+#include "core/completion/radial_residual.h"
 
 namespace nbv::completion {
 namespace {
@@ -328,6 +329,53 @@ void HalfSphere(const Eigen::Vector3d& center, std::vector<Eigen::Vector3d>* poi
 }
 
 const Eigen::Vector3d kCenter(0.3, 0.6, 0.4);
+
+// The analytic gradient of the per-point residual against central differences in all 12 ambient
+// coordinates (a, b, c, e1, e2, t, q), at random shapes, poses (non-unit quaternions included) and
+// points inside, outside and near the surface.
+TEST(RadialResidualTest, AnalyticGradientMatchesCentralDifferences) {
+  Rng rng(21);
+  for (int trial = 0; trial < 200; ++trial) {
+    double params[12] = {rng.Uniform(0.02, 0.1), rng.Uniform(0.02, 0.1), rng.Uniform(0.02, 0.1),
+                         rng.Uniform(0.3, 0.9),  rng.Uniform(0.3, 0.9),  rng.Uniform(-1, 1),
+                         rng.Uniform(-1, 1),     rng.Uniform(0, 2),      rng.Normal(),
+                         rng.Normal(),           rng.Normal(),           rng.Normal()};
+    const Eigen::Vector3d p_W(params[5] + rng.Uniform(-0.15, 0.15),
+                              params[6] + rng.Uniform(-0.15, 0.15),
+                              params[7] + rng.Uniform(-0.15, 0.15));
+    double analytic[12];
+    internal::RadialResidual(p_W, params, params + 5, params + 8, analytic, analytic + 5,
+                             analytic + 8);
+    for (int k = 0; k < 12; ++k) {
+      const double h = 1e-6 * std::max(1.0, std::abs(params[k]));
+      double plus[12], minus[12];
+      std::copy(params, params + 12, plus);
+      std::copy(params, params + 12, minus);
+      plus[k] += h;
+      minus[k] -= h;
+      const double numeric =
+          (internal::RadialResidual(p_W, plus, plus + 5, plus + 8, nullptr, nullptr, nullptr) -
+           internal::RadialResidual(p_W, minus, minus + 5, minus + 8, nullptr, nullptr, nullptr)) /
+          (2 * h);
+      ASSERT_NEAR(analytic[k], numeric, 1e-6 * std::max(1.0, std::abs(numeric)))
+          << "trial " << trial << ", parameter " << k;
+    }
+  }
+}
+
+// The residual is the radial distance to the surface: zero on it, ||p|| (1 - F^(-e1/2)) off it.
+TEST(RadialResidualTest, ResidualOfASphereIsTheRadialDistance) {
+  const double shape[5] = {0.05, 0.05, 0.05, 1.0, 1.0};
+  const double t[3] = {0.1, 0.2, 0.3};
+  const double q[4] = {1, 0, 0, 0};
+  for (const double radius : {0.03, 0.05, 0.08}) {
+    const Eigen::Vector3d p_W =
+        Eigen::Vector3d(0.1, 0.2, 0.3) + radius * Eigen::Vector3d(0.6, 0, 0.8);
+    EXPECT_NEAR(internal::RadialResidual(p_W, shape, t, q, nullptr, nullptr, nullptr),
+                radius - 0.05, 1e-9)
+        << "radius " << radius;
+  }
+}
 
 TEST(EstimateCenterTest, WithoutRegularisationNormalLinesMeetAtTheCentre) {
   std::vector<Eigen::Vector3d> points, normals;
