@@ -1,5 +1,6 @@
 #include "experiments/harness/commands.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "core/common/error.h"
 #include "core/common/rng.h"
@@ -303,6 +305,24 @@ std::string Fixed(double value, int digits) {
   return out.str();
 }
 
+// Median and maximum of one stage over the views, against the per-view targets of SPEC section 3.
+std::string TimingReport(const std::vector<ViewTiming>& timings) {
+  if (timings.empty()) return "";
+  const auto stage = [&](const char* name, double ViewTiming::*field, double target_ms) {
+    std::vector<double> ms;
+    for (const ViewTiming& t : timings) ms.push_back(t.*field);
+    std::sort(ms.begin(), ms.end());
+    const size_t n = ms.size();
+    const double median = n % 2 == 1 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
+    return std::string(name) + " " + Fixed(median, 1) + " / " + Fixed(ms.back(), 1) +
+           " ms (target <= " + Fixed(target_ms, 0) + ")";
+  };
+  return "timing per view, single-threaded, median / max: " +
+         stage("tsdf", &ViewTiming::tsdf_ms, 10) + ", " +
+         stage("occupancy", &ViewTiming::occupancy_ms, 80) + ", " +
+         stage("completion", &ViewTiming::completion_ms, 40) + "\n";
+}
+
 int RunReconstruct(const std::vector<std::string>& args, std::ostream& out) {
   const Options options = ParseOptions(args, 1, {"scenario", "views", "config", "seed", "out"});
   if (options.help) {
@@ -342,6 +362,7 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out) {
       "occupancy_ms,completion_ms\n";
   out << "view  detected  accuracy(fitted / mesh)  Chamfer r->t / t->r mm  shapes\n";
   Evaluation evaluation;
+  std::vector<ViewTiming> timings;
   for (size_t i = 0; i < views.views.size(); ++i) {
     const Pose T_W_C = views.views[i].CameraPose();
     Stopwatch stopwatch;
@@ -354,6 +375,7 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out) {
     size_t fruit_points = 0;
     for (const auto f : cloud.is_fruit) fruit_points += f;
     const ViewTiming timing = reconstruction.AddView(cloud, T_W_C, static_cast<double>(i + 1));
+    timings.push_back(timing);
     evaluation = Evaluate(truth, reconstruction.Detections());
     const EvaluationSummary& s = evaluation.summary;
     const Eigen::Vector3d& p = views.views[i].position_m;
@@ -414,7 +436,8 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out) {
       << Fixed(100 * s.mean_accuracy_mesh, 1) << " % (mesh), Chamfer reconstruction->truth "
       << Fixed(s.mean_chamfer_reconstruction_to_truth_mm, 2) << " mm, truth->reconstruction "
       << Fixed(s.mean_chamfer_truth_to_reconstruction_mm, 2) << " mm\n"
-      << "wrote " << out_dir << "/{views.csv,fruits.csv,tsdf_surface.ply,superellipsoids.ply}\n";
+      << TimingReport(timings) << "wrote " << out_dir
+      << "/{views.csv,fruits.csv,tsdf_surface.ply,superellipsoids.ply}\n";
   return 0;
 }
 
