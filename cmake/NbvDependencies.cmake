@@ -16,3 +16,9 @@ endif()
 find_package(Ceres REQUIRED)      # Ceres::ceres (2.1, static)
 find_package(octomap REQUIRED)    # targets octomap, octomath (no namespace), 1.9.7
 find_package(nanoflann REQUIRED)  # nanoflann::nanoflann (header-only kd-tree)
+find_package(ompl REQUIRED)       # 1.5.2: no target; wrapped in nbv::ompl below
+if(NOT TARGET nbv::ompl)
+  add_library(nbv::ompl INTERFACE IMPORTED)
+  set_target_properties(nbv::ompl PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${OMPL_INCLUDE_DIRS}"
+    INTERFACE_LINK_LIBRARIES "${OMPL_LIBRARIES}")
+endif()

@@ -10,6 +10,8 @@ nbv_add_library(nbv_sim
     renderer.cc
     sensor_noise.cc
     rgbd_sensor.cc
+    robot_collision.cc
+    execution.cc
   PUBLIC_DEPS nbv_common nbv_geometry nbv_config nbv_perception nbv_motion
   # OSMesa first: it must provide gl* before any libGL is loaded (STACK.md).
   PRIVATE_DEPS PkgConfig::OSMESA mujoco::mujoco)

@@ -5,14 +5,61 @@
 
 #include <vector>
 
+#include <Eigen/Core>
+
+#include "core/geometry/pose.h"
 #include "sim/world.h"
 
 struct mjModel_;
+struct mjData_;
 
 namespace nbv::sim::internal {
 
 const mjModel_* Model(const World& world);
 // Ground-truth label (sim/labels.h) of every MuJoCo geom, indexed by geom id.
 const std::vector<int>& GeomLabels(const World& world);
+
+// A collision geom of the robot (arm or mount) in the World's model.
+struct RobotGeom {
+  int geom = -1;        // MuJoCo geom id
+  int link = -1;        // index into RobotModel::links()
+  bool moving = false;  // false when welded to the world (pole, gantry frame, a pole-mounted base)
+  bool arm = false;     // on an arm link (below arm_mount) rather than the mount
+  Pose T_L_G = Pose::Identity();  // geom frame in the link frame
+};
+
+// A private MuJoCo state (mjData) on the World's own model for collision queries, implemented in
+// robot_collision.cc. The static geoms (room, fixed mount parts, plants) are posed once by
+// mj_kinematics; SetJoints poses the robot's moving collision geoms at q from the robot model's
+// kinematics (the same bodies the MJCF was generated from), so a query costs the robot's forward
+// kinematics, not a pass over every plant geom. Not thread-safe.
+class CollisionScene {
+ public:
+  explicit CollisionScene(const World& world);
+  ~CollisionScene();
+  CollisionScene(const CollisionScene&) = delete;
+  CollisionScene& operator=(const CollisionScene&) = delete;
+
+  const World& world() const { return *world_; }
+  const mjModel_* model() const { return model_; }
+  const mjData_* data() const { return data_; }
+  // Every collision geom of the robot, in geom id order.
+  const std::vector<RobotGeom>& robot_geoms() const { return robot_geoms_; }
+
+  void SetJoints(const Eigen::VectorXd& q);
+  // MuJoCo's narrowphase for one geom pair at the current poses (after a bounding-sphere test):
+  // true when their distance is below margin_m (penetration when margin_m = 0).
+  bool Touching(int geom_a, int geom_b, double margin_m) const;
+  // Bounding-sphere centre of a geom at the current poses.
+  Eigen::Vector3d GeomCenter(int geom) const;
+  double GeomRadius(int geom) const;
+
+ private:
+  const World* world_;
+  const mjModel_* model_;
+  mjData_* data_ = nullptr;
+  std::vector<RobotGeom> robot_geoms_;
+  std::vector<const RobotGeom*> moving_;
+};
 
 }  // namespace nbv::sim::internal

@@ -1,17 +1,29 @@
 nbv_add_test(common_test SOURCES common/rng_test.cc DEPS nbv_common)
 nbv_add_test(geometry_test SOURCES geometry/triangle_mesh_test.cc geometry/intrinsics_test.cc
-  geometry/kd_tree_test.cc
+  geometry/kd_tree_test.cc geometry/voxel_set_test.cc
   DEPS nbv_geometry)
 nbv_add_test(config_test SOURCES config/yaml_archive_test.cc DEPS nbv_config)
 nbv_add_test(perception_test SOURCES perception/fruit_mask_test.cc perception/depth_to_cloud_test.cc
   DEPS nbv_perception)
-nbv_add_test(motion_test SOURCES motion/robot_model_test.cc DEPS nbv_motion)
+nbv_add_test(motion_test
+  SOURCES
+    motion/robot_model_test.cc
+    motion/ur_ik_test.cc
+    motion/reachability_test.cc
+    motion/trajectory_test.cc
+    motion/path_planner_test.cc
+    motion/map_collision_test.cc
+    motion/planning_map_test.cc
+  DEPS nbv_motion nbv_mapping)
 nbv_add_test(sim_test
   SOURCES
     sim/plant_test.cc
     sim/sensor_noise_test.cc
     sim/scenario_test.cc
     sim/render_test.cc
+    sim/robot_collision_test.cc
+    sim/execution_test.cc
+    sim/reachability_scenario_test.cc
   DEPS nbv_sim mujoco::mujoco)
 nbv_add_test(harness_test SOURCES harness/cli_test.cc harness/reconstruction_test.cc DEPS nbv_harness)
 

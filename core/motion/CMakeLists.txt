@@ -1,2 +1,12 @@
-nbv_add_library(nbv_motion SOURCES robot_model.cc ur_kinematics.cc
-  PUBLIC_DEPS nbv_common nbv_geometry PRIVATE_DEPS urdfdom::urdfdom_model)
+nbv_add_library(nbv_motion
+  SOURCES
+    robot_model.cc
+    ur_kinematics.cc
+    ur_ik.cc
+    reachability.cc
+    validity.cc
+    map_collision.cc
+    path_planner.cc
+    trajectory.cc
+  PUBLIC_DEPS nbv_common nbv_geometry nbv_config
+  PRIVATE_DEPS urdfdom::urdfdom_model nbv::ompl)

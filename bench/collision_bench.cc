@@ -1,0 +1,83 @@
+// Cost of one static-world validity check (what the OMPL planner calls thousands of times per
+// query) and of executing a trajectory with plant-contact counting, single-threaded.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/common/rng.h"
+#include "core/motion/trajectory.h"
+#include "sim/execution.h"
+#include "sim/robot_collision.h"
+#include "sim/scenario.h"
+#include "sim/world.h"
+
+namespace {
+
+nbv::sim::World& Get(const std::string& scenario_file) {
+  static std::map<std::string, std::unique_ptr<nbv::sim::World>> worlds;
+  auto& w = worlds[scenario_file];
+  if (!w) {
+    w = nbv::sim::World::Create(
+        nbv::sim::LoadScenario(std::string(NBV_SOURCE_DIR) + "/" + scenario_file));
+  }
+  return *w;
+}
+
+// Uniformly random configurations within the joint limits (about half of them collide).
+void BM_StaticWorldCheck(benchmark::State& state, const std::string& scenario_file) {
+  const nbv::sim::World& world = Get(scenario_file);
+  const nbv::sim::RobotCollisionChecker checker(world);
+  const auto& robot = world.robot();
+  nbv::Rng rng(1);
+  std::vector<Eigen::VectorXd> qs(1024, Eigen::VectorXd(robot.num_dofs()));
+  for (auto& q : qs) {
+    for (int j = 0; j < robot.num_dofs(); ++j) {
+      q[j] = rng.Uniform(robot.lower_limit(j), robot.upper_limit(j));
+    }
+  }
+  size_t i = 0, colliding = 0;
+  for (auto _ : state) {
+    const bool hit = checker.InCollision(qs[i++ % qs.size()]);
+    colliding += hit;
+    benchmark::DoNotOptimize(hit);
+  }
+  state.counters["colliding"] = static_cast<double>(colliding) / static_cast<double>(i);
+}
+BENCHMARK_CAPTURE(BM_StaticWorldCheck, scenario1, "scenarios/scenario1.yaml")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StaticWorldCheck, scenario3, "scenarios/scenario3.yaml")
+    ->Unit(benchmark::kMicrosecond);
+
+// Home to a view among the plants and back: every joint of the arm moves.
+void BM_ExecuteTrajectory(benchmark::State& state, const std::string& scenario_file) {
+  const nbv::sim::World& world = Get(scenario_file);
+  const nbv::sim::TrajectoryExecutor executor(world);
+  const Eigen::VectorXd home = world.HomeJoints();
+  Eigen::VectorXd view = home;
+  view.tail<6>() += Eigen::Matrix<double, 6, 1>(1.2, 0.5, 0.6, -0.4, 0.8, 1.0);
+  const auto& robot = world.robot();
+  nbv::motion::MotionLimits limits{Eigen::VectorXd(robot.num_dofs()),
+                                   Eigen::VectorXd(robot.num_dofs())};
+  for (int j = 0; j < robot.num_dofs(); ++j) {
+    limits.velocity[j] = robot.velocity_limit(j);
+    limits.acceleration[j] = M_PI;
+  }
+  const auto trajectory = nbv::motion::Trajectory::FromPath({home, view, home}, limits);
+  nbv::sim::ExecutionResult result;
+  for (auto _ : state) result = executor.Execute(trajectory);
+  state.counters["samples"] = result.samples;
+  state.counters["contacts"] = result.contact_events;
+  state.counters["duration_s"] = result.duration_s;
+}
+BENCHMARK_CAPTURE(BM_ExecuteTrajectory, scenario1, "scenarios/scenario1.yaml")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ExecuteTrajectory, scenario3, "scenarios/scenario3.yaml")
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,31 @@
+#include "core/mapping/occupied_voxels.h"
+
+#include <vector>
+
+namespace nbv::mapping {
+namespace {
+
+constexpr int kKeyCenter = 32768;  // OctoMap's tree_max_val at 16 levels
+
+VoxelSet FromKeys(double resolution_m, const std::vector<CellKey>& keys) {
+  std::vector<Eigen::Vector3i> cells;
+  cells.reserve(keys.size());
+  for (const CellKey& key : keys) cells.push_back(VoxelCellOf(key));
+  return VoxelSet::FromCells(resolution_m, cells);
+}
+
+}  // namespace
+
+Eigen::Vector3i VoxelCellOf(const CellKey& key) {
+  return Eigen::Vector3i(int{key.x} - kKeyCenter, int{key.y} - kKeyCenter, int{key.z} - kKeyCenter);
+}
+
+VoxelSet OccupiedVoxels(const OccupancyMap& map) {
+  return FromKeys(map.resolution_m(), map.CellKeys(CellState::kOccupied));
+}
+
+VoxelSet OccupiedVoxels(const OccupancyMap& map, const Eigen::AlignedBox3d& box_W) {
+  return FromKeys(map.resolution_m(), map.CellKeys(CellState::kOccupied, box_W));
+}
+
+}  // namespace nbv::mapping

@@ -1,0 +1,82 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/config/archive.h"
+#include "core/motion/validity.h"
+
+namespace nbv::motion {
+
+// Joint-space path planning (SPEC section 6): OMPL RRTConnect, then shortcutting.
+struct PathPlannerConfig {
+  // Wall-clock limit of the RRTConnect search (SPEC: 1 s per query). Shortcutting is bounded by
+  // attempts, not by time.
+  double time_limit_s = 1.0;
+  // A straight segment counts as valid when states along it no farther apart than this
+  // (joint-space Euclidean distance, rad and m mixed as in the baseline) and both ends are valid.
+  double validity_resolution = 0.01;
+  // RRTConnect's extension step; 0 = OMPL's default (0.2 of the joint space's diagonal).
+  double range = 0.0;
+  // Shortcut the found path (deterministic from the seed).
+  bool simplify = true;
+  // Random shortcuts tried at most, and the run of consecutive failed ones that ends trying.
+  int shortcut_attempts = 100;
+  int max_failed_shortcuts = 30;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("time_limit_s", &time_limit_s, config::Range{0.0, 3600.0, true, false});
+    a->Visit("validity_resolution", &validity_resolution, config::Range{0.0, 1.0, true, false});
+    a->Visit("range", &range, config::Range::Closed(0.0, 100.0));
+    a->Visit("simplify", &simplify);
+    a->Visit("shortcut_attempts", &shortcut_attempts, config::Range::Closed(0, 100000));
+    a->Visit("max_failed_shortcuts", &max_failed_shortcuts, config::Range::Closed(1, 100000));
+  }
+};
+
+enum class PlanOutcome {
+  kSolved,
+  kInvalidInput,  // wrong size or non-finite start or goal
+  kStartInvalid,  // outside the joint limits or in collision; message = StateValidity::Reason
+  kGoalInvalid,   // likewise
+  kNoPath,        // none found within time_limit_s (or, never seen, none passed the final check)
+};
+
+const char* PlanOutcomeName(PlanOutcome outcome);  // "solved", "start invalid", ...
+
+struct PlanResult {
+  PlanOutcome outcome = PlanOutcome::kInvalidInput;
+  // Why it failed ("start invalid: in collision with static world"); empty when solved, unless
+  // OMPL raised warnings or errors during the query, which are appended ("; OMPL warning: ...").
+  std::string message;
+  // When solved: from exactly `start` to exactly `goal`, every waypoint valid and every segment
+  // valid at config.validity_resolution. Empty otherwise.
+  std::vector<Eigen::VectorXd> path;
+  double planning_time_s = 0.0;      // the whole query, wall clock
+  std::int64_t validity_checks = 0;  // StateValidity::IsValid calls
+
+  bool solved() const { return outcome == PlanOutcome::kSolved; }
+};
+
+// A collision-free joint-space path from start to goal, or why there is none. The joint space is
+// bounded by validity.robot()'s joint limits; states are checked with validity.IsValid. A
+// straight start-goal segment that is valid is returned as is; otherwise RRTConnect searches
+// until it connects or time_limit_s passes, and the path is shortcut. Deterministic: the same
+// inputs and seed give the same path, independent of timing, unless the time limit is hit.
+// Requires a valid config (NBV_CHECK). Not thread-safe with respect to `validity`'s checkers;
+// concurrent queries with separate checkers are fine.
+PlanResult PlanPath(const StateValidity& validity, const Eigen::VectorXd& start,
+                    const Eigen::VectorXd& goal, const PathPlannerConfig& config,
+                    std::uint64_t seed);
+
+// Whether the straight segment a-b is valid at `resolution`: both ends and states at most
+// `resolution` apart between them, checked in a canonical order so that a-b and b-a check the
+// same states. Adds the IsValid calls made to *checks when not null.
+bool SegmentValid(const StateValidity& validity, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                  double resolution, std::int64_t* checks = nullptr);
+
+}  // namespace nbv::motion

@@ -1,0 +1,45 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/motion/robot_model.h"
+
+namespace nbv::motion {
+
+// One source of collisions for the robot at joint values q (RobotModel dof order): the known
+// static world, the robot itself, the perceived occupancy map. Checkers are not thread-safe
+// (MuJoCo-backed ones reuse one mjData); use one per thread.
+class CollisionChecker {
+ public:
+  virtual ~CollisionChecker() = default;
+  // True when the robot at q touches what this checker guards.
+  virtual bool InCollision(const Eigen::VectorXd& q) const = 0;
+  // What this checker guards, for failure reasons ("static world", "occupancy map").
+  virtual std::string name() const = 0;
+};
+
+// The validity of a configuration as planners and IK queries see it: joint limits first, then
+// every added checker in the order added. Checkers are not owned and must outlive this object.
+class StateValidity {
+ public:
+  explicit StateValidity(const RobotModel& robot);
+
+  void Add(const CollisionChecker* checker);
+
+  bool WithinLimits(const Eigen::VectorXd& q) const;
+  bool IsValid(const Eigen::VectorXd& q) const;
+  // Why q is not valid, empty when it is: "joint 3 (elbow_joint) = 3.2 outside [-3.14159,
+  // 3.14159]" or "in collision with static world".
+  std::string Reason(const Eigen::VectorXd& q) const;
+
+  const RobotModel& robot() const { return *robot_; }
+
+ private:
+  const RobotModel* robot_;
+  std::vector<const CollisionChecker*> checkers_;
+};
+
+}  // namespace nbv::motion

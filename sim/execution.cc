@@ -1,0 +1,207 @@
+#include "sim/execution.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <utility>
+
+#include <Eigen/Geometry>
+
+#include "core/common/check.h"
+#include "sim/labels.h"
+#include "sim/mujoco_internal.h"
+
+namespace nbv::sim {
+namespace {
+
+bool IsPlantLabel(int label) {
+  return label == labels::kStem || label == labels::kLeaf || labels::IsFruit(label);
+}
+
+// Distance from p to the box (0 inside).
+double BoxDistance(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d outside =
+      (box.min() - p).cwiseMax(p - box.max()).cwiseMax(Eigen::Vector3d::Zero());
+  return outside.norm();
+}
+
+}  // namespace
+
+struct TrajectoryExecutor::Impl {
+  struct PlantGroup {
+    Eigen::AlignedBox3d box;  // bounds every collision geom's bounding sphere
+    std::vector<int> geoms;
+  };
+
+  mutable internal::CollisionScene scene;
+  ExecutionConfig config;
+  std::vector<int> robot_geoms;  // moving robot collision geoms
+  std::vector<PlantGroup> plants;
+  Eigen::VectorXd lever_arms;
+  double max_speed_mps = 0.0;
+
+  Impl(const World& world, const ExecutionConfig& c) : scene(world), config(c) {}
+
+  bool Collidable(int a, int b) const {
+    const mjModel* m = scene.model();
+    return (m->geom_contype[a] & m->geom_conaffinity[b]) ||
+           (m->geom_contype[b] & m->geom_conaffinity[a]);
+  }
+
+  // At the current poses: a lower bound on the distance from the robot's geometry to every plant
+  // (<= 0 when some bounding sphere reaches into a plant's box), and the touched plant geoms.
+  double Evaluate(std::vector<int>* touched) const {
+    touched->clear();
+    double gap = std::numeric_limits<double>::infinity();
+    for (const PlantGroup& plant : plants) {
+      for (int r : robot_geoms) {
+        const double d = BoxDistance(plant.box, scene.GeomCenter(r)) - scene.GeomRadius(r);
+        gap = std::min(gap, d);
+        if (d > 0.0) continue;
+        for (int p : plant.geoms) {
+          if (Collidable(r, p) && scene.Touching(r, p, 0.0)) touched->push_back(p);
+        }
+      }
+    }
+    std::sort(touched->begin(), touched->end());
+    touched->erase(std::unique(touched->begin(), touched->end()), touched->end());
+    return gap;
+  }
+
+  double ChordBound(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    return lever_arms.dot((b - a).cwiseAbs());
+  }
+};
+
+TrajectoryExecutor::TrajectoryExecutor(const World& world, const ExecutionConfig& config)
+    : impl_(std::make_unique<Impl>(world, config)) {
+  NBV_CHECK(config.max_step_m > 0.0);
+  const mjModel* m = impl_->scene.model();
+  const auto& labels = internal::GeomLabels(world);
+  const motion::RobotModel& robot = world.robot();
+  const auto& links = robot.links();
+
+  // The geometry each link carries, then the reach of each link's subtree from its origin.
+  std::vector<double> reach(links.size(), 0.0);
+  for (const auto& rg : impl_->scene.robot_geoms()) {
+    if (!rg.moving) continue;
+    impl_->robot_geoms.push_back(rg.geom);
+    reach[rg.link] =
+        std::max(reach[rg.link], rg.T_L_G.translation().norm() + m->geom_rbound[rg.geom]);
+  }
+  auto travel = [&](const motion::RobotLink& link) {
+    if (link.joint_type != motion::JointType::kPrismatic) return 0.0;
+    return std::max(std::abs(robot.lower_limit(link.dof)), std::abs(robot.upper_limit(link.dof)));
+  };
+  for (size_t i = links.size(); i-- > 1;) {
+    const auto& link = links[i];
+    if (link.parent < 0) continue;
+    reach[link.parent] =
+        std::max(reach[link.parent], link.T_P_J.translation().norm() + travel(link) + reach[i]);
+  }
+  impl_->lever_arms = Eigen::VectorXd::Zero(robot.num_dofs());
+  for (size_t i = 0; i < links.size(); ++i) {
+    const auto& link = links[i];
+    if (link.dof < 0) continue;
+    // A revolute joint turns its child link about an axis through the child's origin.
+    impl_->lever_arms[link.dof] = link.joint_type == motion::JointType::kPrismatic ? 1.0 : reach[i];
+    NBV_CHECK_MSG(robot.velocity_limit(link.dof) > 0.0, "every joint needs a velocity limit");
+    impl_->max_speed_mps += impl_->lever_arms[link.dof] * robot.velocity_limit(link.dof);
+  }
+
+  std::map<int, Impl::PlantGroup> by_body;
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (!IsPlantLabel(labels[g])) continue;
+    bool collidable = false;
+    for (int r : impl_->robot_geoms) collidable = collidable || impl_->Collidable(r, g);
+    if (!collidable) continue;  // the rendered leaf meshes
+    Impl::PlantGroup& plant = by_body[m->geom_bodyid[g]];
+    const Eigen::Vector3d c = impl_->scene.GeomCenter(g);
+    const Eigen::Vector3d r = Eigen::Vector3d::Constant(m->geom_rbound[g]);
+    plant.box.extend(c - r);
+    plant.box.extend(c + r);
+    plant.geoms.push_back(g);
+  }
+  for (auto& [body, plant] : by_body) impl_->plants.push_back(std::move(plant));
+}
+
+TrajectoryExecutor::~TrajectoryExecutor() = default;
+
+const Eigen::VectorXd& TrajectoryExecutor::lever_arms() const { return impl_->lever_arms; }
+double TrajectoryExecutor::max_point_speed_mps() const { return impl_->max_speed_mps; }
+
+std::vector<int> TrajectoryExecutor::TouchedPlantGeoms(const Eigen::VectorXd& q) const {
+  impl_->scene.SetJoints(q);
+  std::vector<int> touched;
+  impl_->Evaluate(&touched);
+  return touched;
+}
+
+std::vector<int> TrajectoryExecutor::TouchedLabels(const Eigen::VectorXd& q) const {
+  const auto& labels = internal::GeomLabels(impl_->scene.world());
+  std::vector<int> out;
+  for (int g : TouchedPlantGeoms(q)) out.push_back(labels[g]);
+  return out;
+}
+
+ExecutionResult TrajectoryExecutor::Execute(const motion::Trajectory& trajectory) const {
+  ExecutionResult result;
+  if (trajectory.empty()) return result;
+  const auto& labels = internal::GeomLabels(impl_->scene.world());
+  const double end_s = trajectory.duration_s();
+  const double step_m = impl_->config.max_step_m;
+  std::vector<int> previous, touched, fresh;
+  double t = 0.0;
+  Eigen::VectorXd q = trajectory.Position(t);
+  while (true) {
+    impl_->scene.SetJoints(q);
+    const double gap_m = impl_->Evaluate(&touched);
+    ++result.samples;
+    fresh.clear();
+    std::set_difference(touched.begin(), touched.end(), previous.begin(), previous.end(),
+                        std::back_inserter(fresh));
+    for (int g : fresh) {
+      ++result.contact_events;
+      const int label = labels[g];
+      if (label == labels::kLeaf) ++result.leaf_events;
+      if (label == labels::kStem) ++result.stem_events;
+      if (labels::IsFruit(label)) {
+        ++result.fruit_events;
+        result.touched_fruit_ids.push_back(labels::FruitId(label));
+      }
+    }
+    std::swap(previous, touched);
+    if (t >= end_s) break;
+
+    // Near a plant no point may move more than step_m; far from all, up to the gap.
+    const double allowed_m = std::max(step_m, gap_m);
+    double h = allowed_m / impl_->max_speed_mps;
+    Eigen::VectorXd next;
+    double t_next;
+    while (true) {
+      t_next = std::min(t + h, end_s);
+      next = trajectory.Position(t_next);
+      if (impl_->ChordBound(q, next) <= allowed_m || h < 1e-9) break;
+      h *= 0.5;  // faster than the velocity limits
+    }
+    t = t_next;
+    q = std::move(next);
+  }
+  std::sort(result.touched_fruit_ids.begin(), result.touched_fruit_ids.end());
+  result.touched_fruit_ids.erase(
+      std::unique(result.touched_fruit_ids.begin(), result.touched_fruit_ids.end()),
+      result.touched_fruit_ids.end());
+  result.final_joints = q;
+  result.duration_s = end_s;
+  return result;
+}
+
+ExecutionResult ExecuteTrajectory(const World& world, const motion::Trajectory& trajectory,
+                                  const ExecutionConfig& config) {
+  return TrajectoryExecutor(world, config).Execute(trajectory);
+}
+
+}  // namespace nbv::sim

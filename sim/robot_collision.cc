@@ -1,0 +1,193 @@
+#include "sim/robot_collision.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <utility>
+
+#include <Eigen/Geometry>
+
+#include "core/common/check.h"
+#include "sim/labels.h"
+#include "sim/mujoco_internal.h"
+
+namespace nbv::sim {
+
+namespace internal {
+
+namespace {
+
+// The rigid body a link belongs to: the nearest link at or above it with a moving joint, or the
+// root (the world and everything fixed to it).
+std::vector<int> RigidBodies(const motion::RobotModel& robot) {
+  const auto& links = robot.links();
+  std::vector<int> body(links.size());
+  for (size_t i = 0; i < links.size(); ++i) {
+    const auto& link = links[i];
+    const bool own = link.parent < 0 || link.joint_type != motion::JointType::kFixed;
+    body[i] = own ? static_cast<int>(i) : body[link.parent];
+  }
+  return body;
+}
+
+}  // namespace
+
+CollisionScene::CollisionScene(const World& world)
+    : world_(&world), model_(Model(world)), data_(mj_makeData(Model(world))) {
+  NBV_CHECK(data_ != nullptr);
+  // Static geoms (room, fixed mount, plants) are posed here once; qpos is irrelevant to them.
+  mj_kinematics(model_, data_);
+
+  const motion::RobotModel& robot = world.robot();
+  const std::vector<int> rigid = RigidBodies(robot);
+  const int arm_mount = robot.LinkIndex("arm_mount");
+  NBV_CHECK(arm_mount >= 0);
+  const auto& labels = GeomLabels(world);
+  for (int g = 0; g < model_->ngeom; ++g) {
+    const bool robot_label = labels[g] == labels::kRobot || labels[g] == labels::kMount;
+    if (!robot_label || model_->geom_contype[g] == 0) continue;  // visual only
+    RobotGeom rg;
+    rg.geom = g;
+    const int body = model_->geom_bodyid[g];
+    rg.link = body == 0 ? 0 : robot.LinkIndex(mj_id2name(model_, mjOBJ_BODY, body));
+    NBV_CHECK_MSG(rg.link >= 0, "a robot geom on a body that is not a robot link");
+    rg.moving = rigid[rg.link] != rigid[0];
+    rg.arm = rg.link > arm_mount;
+    const mjtNum* p = model_->geom_pos + 3 * g;
+    const mjtNum* w = model_->geom_quat + 4 * g;
+    rg.T_L_G =
+        MakePose(Eigen::Vector3d(p[0], p[1], p[2]), Eigen::Quaterniond(w[0], w[1], w[2], w[3]));
+    robot_geoms_.push_back(rg);
+  }
+  for (const RobotGeom& rg : robot_geoms_) {
+    if (rg.moving) moving_.push_back(&rg);
+  }
+}
+
+CollisionScene::~CollisionScene() { mj_deleteData(data_); }
+
+void CollisionScene::SetJoints(const Eigen::VectorXd& q) {
+  const motion::RobotModel& robot = world_->robot();
+  NBV_CHECK(q.size() == robot.num_dofs());
+  const std::vector<Pose> T_W_L = robot.LinkPoses(q);
+  for (const RobotGeom* rg : moving_) {
+    const Pose T_W_G = T_W_L[rg->link] * rg->T_L_G;
+    mjtNum* xpos = data_->geom_xpos + 3 * rg->geom;
+    mjtNum* xmat = data_->geom_xmat + 9 * rg->geom;
+    for (int r = 0; r < 3; ++r) {
+      xpos[r] = T_W_G.translation()[r];
+      for (int c = 0; c < 3; ++c) xmat[3 * r + c] = T_W_G.linear()(r, c);  // row-major
+    }
+  }
+}
+
+Eigen::Vector3d CollisionScene::GeomCenter(int geom) const {
+  const mjtNum* p = data_->geom_xpos + 3 * geom;
+  return {p[0], p[1], p[2]};
+}
+
+double CollisionScene::GeomRadius(int geom) const { return model_->geom_rbound[geom]; }
+
+bool CollisionScene::Touching(int geom_a, int geom_b, double margin_m) const {
+  int g1 = geom_a, g2 = geom_b;
+  if (model_->geom_type[g1] > model_->geom_type[g2]) std::swap(g1, g2);
+  const int t1 = model_->geom_type[g1], t2 = model_->geom_type[g2];
+  const Eigen::Vector3d c2 = GeomCenter(g2);
+  const double r2 = model_->geom_rbound[g2];
+  if (t1 == mjGEOM_PLANE) {
+    // Planes collide as infinite half-spaces; the normal is the plane's local z.
+    const mjtNum* R = data_->geom_xmat + 9 * g1;
+    const Eigen::Vector3d normal(R[2], R[5], R[8]);
+    if (normal.dot(c2 - GeomCenter(g1)) > r2 + margin_m) return false;
+  } else if ((GeomCenter(g1) - c2).norm() > model_->geom_rbound[g1] + r2 + margin_m) {
+    return false;
+  }
+  mjfCollision collide = mjCOLLISIONFUNC[t1][t2];
+  NBV_CHECK_MSG(collide != nullptr, "MuJoCo has no collision function for this geom pair");
+  mjContact contacts[mjMAXCONPAIR];
+  const int n = collide(model_, data_, contacts, g1, g2, margin_m);
+  for (int i = 0; i < n; ++i) {
+    if (contacts[i].dist < margin_m) return true;
+  }
+  return false;
+}
+
+}  // namespace internal
+
+struct RobotCollisionChecker::Impl {
+  mutable internal::CollisionScene scene;
+  struct Pair {
+    int a, b;  // geom ids
+    double margin_m;
+  };
+  std::vector<Pair> pairs;
+  std::vector<std::string> geom_names;  // by geom id, for diagnostics
+
+  explicit Impl(const World& world) : scene(world) {}
+};
+
+RobotCollisionChecker::RobotCollisionChecker(const World& world, const RobotCollisionConfig& config)
+    : impl_(std::make_unique<Impl>(world)) {
+  NBV_CHECK(config.margin_m >= 0.0);
+  const mjModel* m = impl_->scene.model();
+  const auto& labels = internal::GeomLabels(world);
+  const motion::RobotModel& robot = world.robot();
+  const std::vector<int> rigid = internal::RigidBodies(robot);
+  auto rigid_parent = [&](int body) {
+    const int parent = robot.links()[body].parent;
+    return parent < 0 ? -1 : rigid[parent];
+  };
+
+  impl_->geom_names.assign(m->ngeom, "");
+  std::vector<int> room;
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (labels[g] != labels::kRoom) continue;
+    room.push_back(g);
+    impl_->geom_names[g] = m->geom_type[g] == mjGEOM_PLANE ? "floor" : "wall";
+  }
+  const auto& geoms = impl_->scene.robot_geoms();
+  for (const auto& rg : geoms) impl_->geom_names[rg.geom] = robot.links()[rg.link].name;
+
+  for (size_t i = 0; i < geoms.size(); ++i) {
+    const internal::RobotGeom& a = geoms[i];
+    const bool a_active = a.arm && a.moving;
+    if (a_active) {
+      for (int g : room) impl_->pairs.push_back({a.geom, g, config.margin_m});
+    }
+    for (size_t j = i + 1; j < geoms.size(); ++j) {
+      const internal::RobotGeom& b = geoms[j];
+      if (!a_active && !(b.arm && b.moving)) continue;
+      const int body_a = rigid[a.link], body_b = rigid[b.link];
+      if (body_a == body_b) continue;
+      if (rigid_parent(body_a) == body_b || rigid_parent(body_b) == body_a) continue;
+      // The arm's own links sit closer than any useful margin by design (the wrist housings).
+      const bool self = a.arm && b.arm;
+      impl_->pairs.push_back({a.geom, b.geom, self ? 0.0 : config.margin_m});
+    }
+  }
+}
+
+RobotCollisionChecker::~RobotCollisionChecker() = default;
+
+bool RobotCollisionChecker::InCollision(const Eigen::VectorXd& q) const {
+  impl_->scene.SetJoints(q);
+  for (const auto& pair : impl_->pairs) {
+    if (impl_->scene.Touching(pair.a, pair.b, pair.margin_m)) return true;
+  }
+  return false;
+}
+
+std::vector<std::string> RobotCollisionChecker::CollidingPairs(const Eigen::VectorXd& q) const {
+  impl_->scene.SetJoints(q);
+  std::vector<std::string> out;
+  for (const auto& pair : impl_->pairs) {
+    if (impl_->scene.Touching(pair.a, pair.b, pair.margin_m)) {
+      out.push_back(impl_->geom_names[pair.a] + " / " + impl_->geom_names[pair.b]);
+    }
+  }
+  return out;
+}
+
+int RobotCollisionChecker::num_pairs() const { return static_cast<int>(impl_->pairs.size()); }
+
+}  // namespace nbv::sim

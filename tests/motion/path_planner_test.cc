@@ -1,0 +1,259 @@
+#include "core/motion/path_planner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "core/motion/robot_model.h"
+#include "core/motion/validity.h"
+
+namespace nbv::motion {
+namespace {
+
+const std::string kModels = std::string(NBV_SOURCE_DIR) + "/models/ur5e/";
+
+Eigen::VectorXd Q(double q0, double q1, double q2, double q3, double q4, double q5) {
+  Eigen::VectorXd q(6);
+  q << q0, q1, q2, q3, q4, q5;
+  return q;
+}
+
+// A forbidden axis-aligned box in joint space (only the dofs with finite bounds count).
+class JointBox final : public CollisionChecker {
+ public:
+  JointBox(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) : lo_(lo), hi_(hi) {}
+  bool InCollision(const Eigen::VectorXd& q) const override {
+    return (q.array() > lo_.array()).all() && (q.array() < hi_.array()).all();
+  }
+  std::string name() const override { return "joint box"; }
+
+ private:
+  Eigen::VectorXd lo_, hi_;
+};
+
+// A hollow joint-space shell around a centre: free within `inner` (max-norm), blocked between
+// `inner` and `outer`. Whatever is inside cannot be reached from outside.
+class JointShell final : public CollisionChecker {
+ public:
+  JointShell(const Eigen::VectorXd& centre, double inner, double outer)
+      : centre_(centre), inner_(inner), outer_(outer) {}
+  bool InCollision(const Eigen::VectorXd& q) const override {
+    const double d = (q - centre_).lpNorm<Eigen::Infinity>();
+    return d > inner_ && d < outer_;
+  }
+  std::string name() const override { return "joint shell"; }
+
+ private:
+  Eigen::VectorXd centre_;
+  double inner_, outer_;
+};
+
+// A box in the world that no link origin (shoulder ... wrist_3, tool0) may enter.
+class CartesianBox final : public CollisionChecker {
+ public:
+  CartesianBox(const RobotModel& robot, const Eigen::Vector3d& centre_W, double half_size_m)
+      : robot_(robot), centre_W_(centre_W), half_size_m_(half_size_m) {}
+  bool InCollision(const Eigen::VectorXd& q) const override {
+    for (const Pose& T_W_L : robot_.LinkPoses(q)) {
+      if ((T_W_L.translation() - centre_W_).lpNorm<Eigen::Infinity>() < half_size_m_) return true;
+    }
+    return false;
+  }
+  std::string name() const override { return "cartesian box"; }
+
+ private:
+  const RobotModel& robot_;
+  Eigen::Vector3d centre_W_;
+  double half_size_m_;
+};
+
+// Independent of SegmentValid: states along each segment, from its first to its second end, no
+// more than `resolution` apart; returns the first invalid one's description, empty if none.
+std::string FirstInvalid(const StateValidity& validity, const std::vector<Eigen::VectorXd>& path,
+                         double resolution) {
+  for (size_t i = 0; i < path.size(); ++i) {
+    if (!validity.IsValid(path[i])) return "waypoint " + std::to_string(i);
+  }
+  for (size_t i = 1; i < path.size(); ++i) {
+    const Eigen::VectorXd delta = path[i] - path[i - 1];
+    const int steps = static_cast<int>(std::ceil(delta.norm() / resolution));
+    for (int k = 1; k < steps; ++k) {
+      if (!validity.IsValid(path[i - 1] + delta * (double(k) / steps))) {
+        return "segment " + std::to_string(i - 1) + " at " + std::to_string(k) + "/" +
+               std::to_string(steps);
+      }
+    }
+  }
+  return "";
+}
+
+double Length(const std::vector<Eigen::VectorXd>& path) {
+  double length = 0.0;
+  for (size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
+  return length;
+}
+
+class PathPlannerTest : public ::testing::Test {
+ protected:
+  PathPlannerTest()
+      : robot_(RobotModel::Load(kModels + "static_mount.urdf", kModels + "ur5e.urdf")),
+        // Blocks pan in (-0.5, 0.5) while the shoulder lift is in (-2.1, -1.0).
+        box_(Q(-0.5, -2.1, -10, -10, -10, -10), Q(0.5, -1.0, 10, 10, 10, 10)),
+        validity_(robot_),
+        blocked_(robot_) {
+    blocked_.Add(&box_);
+  }
+
+  const Eigen::VectorXd start_ = Q(-1.2, -1.57, 1.2, -1.2, -1.57, 0.0);
+  const Eigen::VectorXd goal_ = Q(1.2, -1.57, 1.0, -1.0, -1.57, 0.3);
+  RobotModel robot_;
+  JointBox box_;
+  StateValidity validity_;  // joint limits only
+  StateValidity blocked_;   // joint limits and box_
+  PathPlannerConfig config_;
+};
+
+TEST_F(PathPlannerTest, FreeSpaceQueryIsTheStraightSegment) {
+  const PlanResult result = PlanPath(validity_, start_, goal_, config_, 1);
+  ASSERT_EQ(result.outcome, PlanOutcome::kSolved) << result.message;
+  ASSERT_EQ(result.path.size(), 2u);
+  EXPECT_EQ(result.path.front(), start_);
+  EXPECT_EQ(result.path.back(), goal_);
+  EXPECT_TRUE(result.message.empty()) << result.message;
+  // Both ends and ceil(|goal - start| / 0.01) - 1 states in between.
+  const int steps = static_cast<int>(std::ceil((goal_ - start_).norm() / 0.01));
+  EXPECT_EQ(result.validity_checks, 2 + (steps + 1)) << "start, goal, then the segment";
+  EXPECT_GE(result.planning_time_s, 0.0);
+}
+
+TEST_F(PathPlannerTest, GoesAroundAJointSpaceBoxBlockingTheStraightLine) {
+  ASSERT_FALSE(SegmentValid(blocked_, start_, goal_, 0.01)) << "the box must block the line";
+  const PlanResult result = PlanPath(blocked_, start_, goal_, config_, 7);
+  ASSERT_EQ(result.outcome, PlanOutcome::kSolved) << result.message;
+  ASSERT_GE(result.path.size(), 3u);
+  EXPECT_EQ(result.path.front(), start_) << "exactly the start";
+  EXPECT_EQ(result.path.back(), goal_) << "exactly the goal";
+  EXPECT_EQ(FirstInvalid(blocked_, result.path, 0.01), "");
+  EXPECT_GT(result.validity_checks, 0);
+}
+
+TEST_F(PathPlannerTest, GoesAroundACartesianBoxWithAllLinks) {
+  // A 0.3 m box where the straight joint-space line puts the wrist halfway.
+  const Eigen::VectorXd middle = 0.5 * (start_ + goal_);
+  const Eigen::Vector3d centre_W =
+      robot_.LinkPose(middle, robot_.LinkIndex("wrist_2_link")).translation();
+  const CartesianBox wall(robot_, centre_W, 0.15);
+  StateValidity validity(robot_);
+  validity.Add(&wall);
+  ASSERT_TRUE(validity.IsValid(start_));
+  ASSERT_TRUE(validity.IsValid(goal_));
+  ASSERT_FALSE(SegmentValid(validity, start_, goal_, 0.01)) << "the box must block the line";
+  const PlanResult result = PlanPath(validity, start_, goal_, config_, 3);
+  ASSERT_EQ(result.outcome, PlanOutcome::kSolved) << result.message;
+  EXPECT_EQ(result.path.front(), start_);
+  EXPECT_EQ(result.path.back(), goal_);
+  EXPECT_EQ(FirstInvalid(validity, result.path, 0.01), "");
+}
+
+TEST_F(PathPlannerTest, SameSeedGivesTheSamePathAlsoAfterOtherQueries) {
+  const PlanResult first = PlanPath(blocked_, start_, goal_, config_, 42);
+  const PlanResult other = PlanPath(blocked_, goal_, start_, config_, 43);
+  const PlanResult second = PlanPath(blocked_, start_, goal_, config_, 42);
+  ASSERT_EQ(first.outcome, PlanOutcome::kSolved) << first.message;
+  ASSERT_EQ(other.outcome, PlanOutcome::kSolved) << other.message;
+  ASSERT_EQ(second.outcome, PlanOutcome::kSolved) << second.message;
+  ASSERT_EQ(first.path.size(), second.path.size());
+  for (size_t i = 0; i < first.path.size(); ++i) {
+    EXPECT_EQ(first.path[i], second.path[i]) << "waypoint " << i << " differs bitwise";
+  }
+  EXPECT_EQ(first.validity_checks, second.validity_checks);
+}
+
+// The search draws from the seed (not from OMPL's global RNG or a fixed sequence).
+TEST_F(PathPlannerTest, OtherSeedGivesAnotherSearch) {
+  PathPlannerConfig raw = config_;
+  raw.simplify = false;
+  const PlanResult a = PlanPath(blocked_, start_, goal_, raw, 5);
+  const PlanResult b = PlanPath(blocked_, start_, goal_, raw, 6);
+  ASSERT_EQ(a.outcome, PlanOutcome::kSolved) << a.message;
+  ASSERT_EQ(b.outcome, PlanOutcome::kSolved) << b.message;
+  ASSERT_GE(a.path.size(), 3u);
+  EXPECT_NE(a.path[1], b.path[1]) << "the first RRT vertex after the start is a random draw";
+}
+
+TEST_F(PathPlannerTest, SimplificationNeverLengthensThePath) {
+  PathPlannerConfig raw = config_;
+  raw.simplify = false;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const PlanResult unsimplified = PlanPath(blocked_, start_, goal_, raw, seed);
+    const PlanResult simplified = PlanPath(blocked_, start_, goal_, config_, seed);
+    ASSERT_EQ(unsimplified.outcome, PlanOutcome::kSolved) << unsimplified.message;
+    ASSERT_EQ(simplified.outcome, PlanOutcome::kSolved) << simplified.message;
+    EXPECT_LE(Length(simplified.path), Length(unsimplified.path) + 1e-12) << "seed " << seed;
+    EXPECT_EQ(FirstInvalid(blocked_, unsimplified.path, 0.01), "") << "seed " << seed;
+  }
+}
+
+TEST_F(PathPlannerTest, StartInCollisionIsStartInvalidWithTheReason) {
+  const Eigen::VectorXd inside = Q(0.0, -1.57, 1.2, -1.2, -1.57, 0.0);
+  const PlanResult result = PlanPath(blocked_, inside, goal_, config_, 1);
+  EXPECT_EQ(result.outcome, PlanOutcome::kStartInvalid);
+  EXPECT_EQ(result.message, "start invalid: in collision with joint box");
+  EXPECT_TRUE(result.path.empty());
+}
+
+TEST_F(PathPlannerTest, StartOutsideJointLimitsIsStartInvalid) {
+  const Eigen::VectorXd outside = Q(-1.2, -1.57, 3.5, -1.2, -1.57, 0.0);
+  const PlanResult result = PlanPath(validity_, outside, goal_, config_, 1);
+  EXPECT_EQ(result.outcome, PlanOutcome::kStartInvalid);
+  EXPECT_NE(result.message.find("elbow_joint"), std::string::npos) << result.message;
+}
+
+TEST_F(PathPlannerTest, GoalInCollisionIsGoalInvalidWithTheReason) {
+  const Eigen::VectorXd inside = Q(0.1, -1.3, 1.0, -1.0, -1.57, 0.3);
+  const PlanResult result = PlanPath(blocked_, start_, inside, config_, 1);
+  EXPECT_EQ(result.outcome, PlanOutcome::kGoalInvalid);
+  EXPECT_EQ(result.message, "goal invalid: in collision with joint box");
+  EXPECT_TRUE(result.path.empty());
+}
+
+TEST_F(PathPlannerTest, EnclosedGoalIsNoPathWithinTheTimeLimit) {
+  const JointShell shell(goal_, 0.05, 0.3);
+  StateValidity validity(robot_);
+  validity.Add(&shell);
+  ASSERT_TRUE(validity.IsValid(goal_));
+  PathPlannerConfig config = config_;
+  config.time_limit_s = 0.2;
+  const PlanResult result = PlanPath(validity, start_, goal_, config, 1);
+  EXPECT_EQ(result.outcome, PlanOutcome::kNoPath);
+  EXPECT_NE(result.message.find("no path found within"), std::string::npos) << result.message;
+  EXPECT_TRUE(result.path.empty());
+  EXPECT_GE(result.planning_time_s, 0.2);
+}
+
+TEST_F(PathPlannerTest, WrongSizeOrNonFiniteInputIsInvalidInput) {
+  const PlanResult short_start = PlanPath(validity_, Eigen::VectorXd::Zero(5), goal_, config_, 1);
+  EXPECT_EQ(short_start.outcome, PlanOutcome::kInvalidInput);
+  Eigen::VectorXd nan_goal = goal_;
+  nan_goal[3] = std::nan("");
+  const PlanResult nan = PlanPath(validity_, start_, nan_goal, config_, 1);
+  EXPECT_EQ(nan.outcome, PlanOutcome::kInvalidInput);
+  EXPECT_EQ(nan.validity_checks, 0);
+}
+
+TEST_F(PathPlannerTest, SegmentValidChecksTheSameStatesInBothDirections) {
+  std::int64_t forward = 0;
+  std::int64_t backward = 0;
+  const bool ab = SegmentValid(blocked_, start_, goal_, 0.01, &forward);
+  const bool ba = SegmentValid(blocked_, goal_, start_, 0.01, &backward);
+  EXPECT_EQ(ab, ba);
+  EXPECT_EQ(forward, backward);
+  // Free: both ends and every state in between are checked.
+  std::int64_t free_checks = 0;
+  EXPECT_TRUE(SegmentValid(validity_, start_, goal_, 0.5, &free_checks));
+  EXPECT_EQ(free_checks, static_cast<int>(std::ceil((goal_ - start_).norm() / 0.5)) + 1);
+}
+
+}  // namespace
+}  // namespace nbv::motion
