@@ -18,3 +18,8 @@ add_executable(nbv_bench_collision collision_bench.cc)
 target_link_libraries(nbv_bench_collision PRIVATE nbv_sim benchmark::benchmark)
 target_compile_definitions(nbv_bench_collision PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 nbv_set_warnings(nbv_bench_collision)
+
+add_executable(nbv_bench_plan plan_bench.cc)
+target_link_libraries(nbv_bench_plan PRIVATE nbv_harness benchmark::benchmark)
+target_compile_definitions(nbv_bench_plan PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+nbv_set_warnings(nbv_bench_plan)

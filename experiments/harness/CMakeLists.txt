@@ -1,7 +1,8 @@
 # Outputs (PNG, PLY, CSV), the reconstruction pipeline, evaluation and the CLI. The only code that
 # sees every module.
 nbv_add_library(nbv_harness
-  SOURCES atomic_file.cc image_io.cc ply_io.cc views.cc evaluation.cc reconstruction.cc commands.cc
+  SOURCES atomic_file.cc image_io.cc ply_io.cc views.cc evaluation.cc reconstruction.cc arm_motion.cc
+    commands.cc
   PUBLIC_DEPS nbv_common nbv_geometry nbv_config nbv_perception nbv_motion nbv_mapping
               nbv_completion nbv_metrics nbv_sim
   PRIVATE_DEPS PNG::PNG)

@@ -170,5 +170,48 @@ TEST(CliTest, ReconstructRejectsABadConfigFile) {
             "completion.max_fit_points: must be 0 (all points) or at least 10\n");
 }
 
+// A side view of capsicum_plant_6 from 0.3 m in front of it: 8 IK solutions, a straight path.
+const char* kReachablePose = "0.25,0.25,0.5,0.70710678,-0.70710678,0,0";
+
+TEST(CliTest, MoveReportsIkPlanExecutionAndWritesTheOverview) {
+  const std::string dir = "/tmp/nbvsc_cli_move";
+  fs::remove_all(dir);
+  const CliRun run = Cli({"move", "--scenario", Repo("scenarios/scenario1.yaml"), "--camera-pose",
+                          kReachablePose, "--out", dir});
+  ASSERT_EQ(run.code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("start joints"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("IK: 8 solutions"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("chosen goal joints"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("trajectory: "), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("plant contacts"), std::string::npos) << run.out;
+  const RgbImage overview = ReadPngRgb(dir + "/overview.png");
+  EXPECT_EQ(overview.width(), 1600) << "start and goal side by side";
+  EXPECT_EQ(overview.height(), 600);
+}
+
+TEST(CliTest, MoveToAnUnreachablePoseIsExitCodeThreeWithTheReason) {
+  const std::string dir = "/tmp/nbvsc_cli_move_unreachable";
+  const CliRun run = Cli({"move", "--scenario", Repo("scenarios/scenario1.yaml"), "--camera-pose",
+                          "3,0.5,1,1,0,0,0", "--out", dir});
+  EXPECT_EQ(run.code, 3) << run.out << run.err;
+  EXPECT_NE(run.out.find("no motion: unreachable: no IK solution"), std::string::npos) << run.out;
+  EXPECT_TRUE(fs::exists(dir + "/overview.png")) << "the overview shows the start anyway";
+}
+
+TEST(CliTest, MoveRejectsMalformedCameraPoses) {
+  const std::string scenario = Repo("scenarios/scenario1.yaml");
+  CliRun run = Cli({"move", "--scenario", scenario, "--camera-pose", "1,2,3", "--out", "/tmp/x"});
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("expected 7 values x,y,z,qw,qx,qy,qz, got 3"), std::string::npos)
+      << run.err;
+  run = Cli({"move", "--scenario", scenario, "--camera-pose", "0,0,1,2,0,0,0", "--out", "/tmp/x"});
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("unit length"), std::string::npos) << run.err;
+  run = Cli({"move", "--scenario", scenario, "--camera-pose", kReachablePose, "--from", "0,0",
+             "--out", "/tmp/x"});
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("--from: expected 6 values"), std::string::npos) << run.err;
+}
+
 }  // namespace
 }  // namespace nbv::harness
