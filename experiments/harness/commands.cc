@@ -99,8 +99,8 @@ std::uint64_t ParseSeed(const std::string& text) {
   }
 }
 
-Eigen::VectorXd ParseJoints(const std::string& text, const sim::World& world,
-                            const std::string& option = "--joints") {
+// The comma-separated numbers of option `option` (e.g. "--joints").
+std::vector<double> ParseNumberList(const std::string& text, const std::string& option) {
   std::vector<double> values;
   std::stringstream in(text);
   std::string item;
@@ -113,6 +113,12 @@ Eigen::VectorXd ParseJoints(const std::string& text, const sim::World& world,
       throw UsageError(option + ": '" + item + "' is not a number");
     }
   }
+  return values;
+}
+
+Eigen::VectorXd ParseJoints(const std::string& text, const sim::World& world,
+                            const std::string& option = "--joints") {
+  std::vector<double> values = ParseNumberList(text, option);
   const motion::RobotModel& robot = world.robot();
   if (static_cast<int>(values.size()) != robot.num_dofs()) {
     std::string names;
@@ -467,18 +473,7 @@ const char* kMoveHelp =
     "  --out DIR           output directory (created)\n";
 
 Pose ParseCameraPose(const std::string& text) {
-  std::vector<double> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    try {
-      size_t used = 0;
-      values.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw UsageError("--camera-pose: '" + item + "' is not a number");
-    }
-  }
+  const std::vector<double> values = ParseNumberList(text, "--camera-pose");
   if (values.size() != 7) {
     throw UsageError("--camera-pose: expected 7 values x,y,z,qw,qx,qy,qz, got " +
                      std::to_string(values.size()));
