@@ -23,3 +23,7 @@ add_executable(nbv_bench_plan plan_bench.cc)
 target_link_libraries(nbv_bench_plan PRIVATE nbv_harness benchmark::benchmark)
 target_compile_definitions(nbv_bench_plan PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 nbv_set_warnings(nbv_bench_plan)
+
+add_executable(nbv_bench_gains gains_bench.cc)
+target_link_libraries(nbv_bench_gains PRIVATE nbv_planning benchmark::benchmark)
+nbv_set_warnings(nbv_bench_gains)

@@ -2,7 +2,7 @@ nbv_add_test(common_test SOURCES common/rng_test.cc DEPS nbv_common)
 nbv_add_test(geometry_test SOURCES geometry/triangle_mesh_test.cc geometry/intrinsics_test.cc
   geometry/kd_tree_test.cc geometry/voxel_set_test.cc
   DEPS nbv_geometry)
-nbv_add_test(config_test SOURCES config/yaml_archive_test.cc DEPS nbv_config)
+nbv_add_test(config_test SOURCES config/yaml_archive_test.cc config/json_writer_test.cc DEPS nbv_config)
 nbv_add_test(perception_test SOURCES perception/fruit_mask_test.cc perception/depth_to_cloud_test.cc
   DEPS nbv_perception)
 nbv_add_test(motion_test
@@ -14,6 +14,7 @@ nbv_add_test(motion_test
     motion/path_planner_test.cc
     motion/map_collision_test.cc
     motion/planning_map_test.cc
+    motion/self_filter_test.cc
   DEPS nbv_motion nbv_mapping)
 nbv_add_test(sim_test
   SOURCES
@@ -33,3 +34,4 @@ add_test(NAME lint.include_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint_includ
 add_subdirectory(mapping)
 add_subdirectory(completion)
 add_subdirectory(metrics)
+add_subdirectory(planning)

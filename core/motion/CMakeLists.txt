@@ -8,5 +8,6 @@ nbv_add_library(nbv_motion
     map_collision.cc
     path_planner.cc
     trajectory.cc
+    self_filter.cc
   PUBLIC_DEPS nbv_common nbv_geometry nbv_config
   PRIVATE_DEPS urdfdom::urdfdom_model nbv::ompl)
