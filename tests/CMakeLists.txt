@@ -26,7 +26,8 @@ nbv_add_test(sim_test
     sim/execution_test.cc
     sim/reachability_scenario_test.cc
   DEPS nbv_sim mujoco::mujoco)
-nbv_add_test(harness_test SOURCES harness/cli_test.cc harness/reconstruction_test.cc DEPS nbv_harness)
+nbv_add_test(harness_test SOURCES harness/cli_test.cc harness/reconstruction_test.cc harness/provenance_test.cc
+  harness/trial_test.cc DEPS nbv_harness)
 
 # Dependency rules of DESIGN.md, checked on every test run.
 add_test(NAME lint.include_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint_includes.sh

@@ -1,12 +1,15 @@
 #include "experiments/harness/commands.h"
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <iomanip>
+#include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -21,9 +24,11 @@
 #include "experiments/harness/arm_motion.h"
 #include "experiments/harness/atomic_file.h"
 #include "experiments/harness/evaluation.h"
+#include "experiments/harness/format.h"
 #include "experiments/harness/image_io.h"
 #include "experiments/harness/ply_io.h"
 #include "experiments/harness/reconstruction.h"
+#include "experiments/harness/trial.h"
 #include "experiments/harness/views.h"
 #include "sim/labels.h"
 #include "sim/renderer.h"
@@ -177,6 +182,7 @@ const char* kHelp =
     "  scenario   print the plants, fruits and ground-truth volumes of a scenario\n"
     "  reconstruct  map a list of free-flying camera views and complete the fruit shapes\n"
     "  move       inverse kinematics, a planned path and its execution to one camera pose\n"
+    "  trial      one trial of a planner: sense, map, complete, plan, move until the budget\n"
     "  help       this text; `nbvsc <command> --help` for a command's options\n";
 
 const char* kRenderHelp =
@@ -309,12 +315,6 @@ const char* kReconstructHelp =
     "  --set key=value   override a scenario key\n"
     "  --out DIR         output directory (created)\n";
 
-std::string Fixed(double value, int digits) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(digits) << value;
-  return out.str();
-}
-
 // Median and maximum of one stage over the views, against the per-view targets of SPEC section 3.
 std::string TimingReport(const std::vector<ViewTiming>& timings) {
   if (timings.empty()) return "";
@@ -410,24 +410,7 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out) {
         << Fixed(timing.completion_ms, 1) << " ms)\n";
   }
 
-  std::string fruits_csv =
-      "fruit_id,plant,matched,center_error_mm,v_detected_ml,v_gt_fitted_ml,v_gt_mesh_ml,"
-      "accuracy_fitted,accuracy_mesh,chamfer_reconstruction_to_truth_mm,"
-      "chamfer_truth_to_reconstruction_mm,chamfer_mean_mm\n";
-  std::vector<std::string> plant_of_fruit;
-  for (const sim::Plant& plant : world->plants()) {
-    for (size_t k = 0; k < plant.fruits.size(); ++k) plant_of_fruit.push_back(plant.name);
-  }
-  for (size_t i = 0; i < evaluation.fruits.size(); ++i) {
-    const FruitEvaluation& e = evaluation.fruits[i];
-    fruits_csv +=
-        std::to_string(e.fruit_id) + "," + plant_of_fruit[i] + "," + (e.matched ? "1" : "0") + "," +
-        Fixed(e.center_error_m * 1e3, 2) + "," + Fixed(e.detected_volume_m3 * 1e6, 2) + "," +
-        Fixed(truth[i].fitted_volume_m3 * 1e6, 2) + "," + Fixed(truth[i].mesh_volume_m3 * 1e6, 2) +
-        "," + Fixed(e.accuracy_fitted, 4) + "," + Fixed(e.accuracy_mesh, 4) + "," +
-        Fixed(e.chamfer_reconstruction_to_truth_mm, 3) + "," +
-        Fixed(e.chamfer_truth_to_reconstruction_mm, 3) + "," + Fixed(e.chamfer_mean_mm, 3) + "\n";
-  }
+  const std::string fruits_csv = FruitsCsv(evaluation, truth, *world);
   PointCloud shapes;
   for (const Detection& d : reconstruction.Detections()) {
     for (const auto& p : d.shape.SampleSurface(500)) {
@@ -606,6 +589,95 @@ int RunMove(const std::vector<std::string>& args, std::ostream& out) {
   return code;
 }
 
+const char* kTrialHelp =
+    "Usage: nbvsc trial --scenario FILE --planner nbvsc|rvp|rvp_vpd [--seed N] [--budget S]\n"
+    "                   [--config FILE] [--set key=value]... --out DIR\n"
+    "\n"
+    "Runs one trial (SPEC section 7): the first view at home, then sense -> map -> shape\n"
+    "completion -> evaluate -> plan -> move until the next trajectory would exceed the "
+    "plan-length\n"
+    "budget or no viewpoint executes max_consecutive_failures times in a row. Writes into DIR,\n"
+    "each file atomically: views.csv (a row per executed view, rewritten after each),\n"
+    "fruits.csv, summary.json (metrics, timings, provenance, the resolved config), and\n"
+    "tsdf_surface.ply / superellipsoids.ply. Prints a progress line on a terminal and a summary.\n"
+    "Options:\n"
+    "  --scenario FILE   scenario YAML\n"
+    "  --planner NAME    nbvsc, rvp or rvp_vpd (sets planner.type)\n"
+    "  --seed N          trial seed: sensor noise, samplers, mount candidates, paths (default 0)\n"
+    "  --budget S        plan-length budget in seconds (sets budget_s; default 120)\n"
+    "  --config FILE     trial settings (keys budget_s, max_consecutive_failures,\n"
+    "                    max_motion_attempts, write_ply, planner, reconstruction, motion,\n"
+    "                    self_filter; absent keys keep the defaults)\n"
+    "  --set key=value   override a trial key (e.g. planner.vpd.min_vpd=0.2), or a scenario key\n"
+    "                    with the prefix scenario. (e.g. scenario.noise.blur.enabled=true)\n"
+    "  --out DIR         output directory (created)\n";
+
+int RunTrialCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  const Options options =
+      ParseOptions(args, 1, {"scenario", "planner", "seed", "budget", "config", "out"});
+  if (options.help) {
+    out << kTrialHelp;
+    return 0;
+  }
+  if (!options.positional.empty())
+    throw UsageError("unexpected argument '" + options.positional[0] + "'");
+  const std::string scenario_path = Require(options, "scenario");
+  const std::string planner = Require(options, "planner");
+  const std::string out_dir = Require(options, "out");
+  const std::uint64_t seed =
+      options.values.count("seed") ? ParseSeed(options.values.at("seed")) : 0;
+  std::vector<std::pair<std::string, std::string>> scenario_overrides, trial_overrides;
+  for (const auto& [key, value] : options.overrides) {
+    if (key.rfind("scenario.", 0) == 0) {
+      scenario_overrides.emplace_back(key.substr(9), value);
+    } else {
+      trial_overrides.emplace_back(key, value);
+    }
+  }
+  trial_overrides.emplace_back("planner.type", planner);
+  if (options.values.count("budget"))
+    trial_overrides.emplace_back("budget_s", options.values.at("budget"));
+  const sim::Scenario scenario = sim::LoadScenario(scenario_path, scenario_overrides);
+  std::unique_ptr<config::YamlReader> reader =
+      options.values.count("config") ? config::YamlReader::FromFile(options.values.at("config"))
+                                     : config::YamlReader::FromString("{}", "<defaults>");
+  for (const auto& [key, value] : trial_overrides) reader->Override(key, value);
+  TrialConfig config;
+  config.Serialize(reader.get());
+  reader->Finish();
+
+  TrialOptions trial_options;
+  trial_options.seed = seed;
+  trial_options.out_dir = out_dir;
+  trial_options.scenario_path = scenario_path;
+  const bool terminal = &err == &std::cerr && isatty(STDERR_FILENO);
+  if (terminal) {
+    trial_options.progress = [&err](const ViewRecord& row, const TrialConfig& c) {
+      err << "\rplan length " << Fixed(row.plan_length_s, 1) << " / " << Fixed(c.budget_s, 0)
+          << " s, " << row.view + 1 << " views, " << row.detected << "/" << row.fruits
+          << " fruits detected   " << std::flush;
+    };
+  }
+  const TrialResult result = RunTrial(scenario, config, trial_options);
+  if (terminal) err << "\n";
+  const ViewRecord& last = result.views.back();
+  out << scenario.config.name << ", " << planner << ", seed " << seed << ": " << result.views.size()
+      << " views, plan length " << Fixed(result.plan_length_s, 1) << " s (" << result.end_reason
+      << ")\n"
+      << "detected " << last.detected << " of " << last.fruits << " fruits, volume accuracy "
+      << Fixed(100 * last.mean_accuracy_fitted, 1) << " % (fitted GT), Chamfer r->t "
+      << Fixed(last.chamfer_reconstruction_to_truth_mm, 2) << " mm, contacts " << result.contacts
+      << "\n";
+  std::vector<double> planning = result.planning_ms;
+  std::sort(planning.begin(), planning.end());
+  out << "viewpoint planning median "
+      << Fixed(planning.empty() ? 0 : planning[planning.size() / 2], 1) << " ms over "
+      << planning.size() << " iterations; wall time " << Fixed(result.wall_time_s, 1)
+      << " s\nwrote " << out_dir << "/{views.csv,fruits.csv,summary.json"
+      << (config.write_ply ? ",tsdf_surface.ply,superellipsoids.ply" : "") << "}\n";
+  return 0;
+}
+
 int RunScenario(const std::vector<std::string>& args, std::ostream& out) {
   const Options options = ParseOptions(args, 1, {});
   if (options.help) {
@@ -658,7 +730,10 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
       commands = {{"render", RunRender},
                   {"scenario", RunScenario},
                   {"reconstruct", RunReconstruct},
-                  {"move", RunMove}};
+                  {"move", RunMove},
+                  {"trial", [&err](const std::vector<std::string>& a, std::ostream& o) {
+                     return RunTrialCommand(a, o, err);
+                   }}};
   const auto command = commands.find(args[0]);
   if (command == commands.end()) {
     err << "nbvsc: unknown command '" << args[0] << "'\n\n" << kHelp;

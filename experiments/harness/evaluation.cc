@@ -2,6 +2,7 @@
 
 #include "core/metrics/chamfer.h"
 #include "core/metrics/matching.h"
+#include "experiments/harness/format.h"
 
 namespace nbv::harness {
 
@@ -74,6 +75,29 @@ Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Dete
     s.mean_chamfer_mm /= chamfers;
   }
   return evaluation;
+}
+
+std::string FruitsCsv(const Evaluation& evaluation, const std::vector<FruitTruth>& truth,
+                      const sim::World& world) {
+  std::string csv =
+      "fruit_id,plant,matched,center_error_mm,v_detected_ml,v_gt_fitted_ml,v_gt_mesh_ml,"
+      "accuracy_fitted,accuracy_mesh,chamfer_reconstruction_to_truth_mm,"
+      "chamfer_truth_to_reconstruction_mm,chamfer_mean_mm\n";
+  std::vector<std::string> plant_of_fruit;
+  for (const sim::Plant& plant : world.plants()) {
+    for (size_t k = 0; k < plant.fruits.size(); ++k) plant_of_fruit.push_back(plant.name);
+  }
+  for (size_t i = 0; i < evaluation.fruits.size(); ++i) {
+    const FruitEvaluation& e = evaluation.fruits[i];
+    csv += std::to_string(e.fruit_id) + "," + plant_of_fruit[i] + "," + (e.matched ? "1" : "0") +
+           "," + Fixed(e.center_error_m * 1e3, 2) + "," + Fixed(e.detected_volume_m3 * 1e6, 2) +
+           "," + Fixed(truth[i].fitted_volume_m3 * 1e6, 2) + "," +
+           Fixed(truth[i].mesh_volume_m3 * 1e6, 2) + "," + Fixed(e.accuracy_fitted, 4) + "," +
+           Fixed(e.accuracy_mesh, 4) + "," + Fixed(e.chamfer_reconstruction_to_truth_mm, 3) + "," +
+           Fixed(e.chamfer_truth_to_reconstruction_mm, 3) + "," + Fixed(e.chamfer_mean_mm, 3) +
+           "\n";
+  }
+  return csv;
 }
 
 }  // namespace nbv::harness

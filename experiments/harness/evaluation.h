@@ -70,4 +70,8 @@ struct Evaluation {
 Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Detection>& detections,
                     double max_match_distance_m = 0.10);
 
+// fruits.csv (SPEC section 7): a header and one row per ground-truth fruit, final state.
+std::string FruitsCsv(const Evaluation& evaluation, const std::vector<FruitTruth>& truth,
+                      const sim::World& world);
+
 }  // namespace nbv::harness

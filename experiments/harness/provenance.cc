@@ -1,0 +1,119 @@
+#include "experiments/harness/provenance.h"
+
+#include <ceres/version.h>
+#include <mujoco/mujoco.h>
+#include <ompl/config.h>
+#include <sys/resource.h>
+#include <sys/utsname.h>
+#include <unistd.h>
+
+#include <Eigen/Core>
+#include <climits>
+#include <fstream>
+
+// Set for this file by experiments/harness/CMakeLists.txt.
+#if !defined(NBV_GIT_REVISION) || !defined(NBV_GIT_DIRTY) || !defined(NBV_BUILD_TYPE) || \
+    !defined(NBV_OCTOMAP_VERSION) || !defined(NBV_YAML_CPP_VERSION)
+#error "provenance.cc needs the definitions of experiments/harness/CMakeLists.txt"
+#endif
+
+namespace nbv::harness {
+namespace {
+
+#define NBV_STRINGIFY_INNER(x) #x
+#define NBV_STRINGIFY(x) NBV_STRINGIFY_INNER(x)
+
+std::string OrUnknown(std::string s) { return s.empty() ? "unknown" : s; }
+
+std::string Trim(const std::string& s) {
+  const size_t begin = s.find_first_not_of(" \t\r\n");
+  if (begin == std::string::npos) return "";
+  const size_t end = s.find_last_not_of(" \t\r\n");
+  return s.substr(begin, end - begin + 1);
+}
+
+std::string Compiler() {
+#if defined(__clang__)
+  return "Clang " __clang_version__;
+#elif defined(__GNUC__)
+  return "GCC " NBV_STRINGIFY(__GNUC__) "." NBV_STRINGIFY(__GNUC_MINOR__) "." NBV_STRINGIFY(
+      __GNUC_PATCHLEVEL__);
+#else
+  return "unknown";
+#endif
+}
+
+std::string CpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    const size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    if (Trim(line.substr(0, colon)) == "model name") return Trim(line.substr(colon + 1));
+  }
+  return "";
+}
+
+std::string Hostname() {
+  char buffer[HOST_NAME_MAX + 1] = {};
+  if (gethostname(buffer, sizeof(buffer) - 1) != 0) return "";
+  return buffer;
+}
+
+std::string Os() {
+  utsname u{};
+  if (uname(&u) != 0) return "";
+  return std::string(u.sysname) + " " + u.release + " " + u.machine;
+}
+
+}  // namespace
+
+Provenance GatherProvenance() {
+  Provenance p;
+  const std::string revision = NBV_GIT_REVISION;
+  p.git_revision = OrUnknown(revision);
+  p.git_dirty = p.git_revision != "unknown" && NBV_GIT_DIRTY != 0;
+  p.build_type = OrUnknown(NBV_BUILD_TYPE);
+  p.compiler = Compiler();
+  p.mujoco_version = OrUnknown(mj_versionString());
+  p.ceres_version = OrUnknown(CERES_VERSION_STRING);
+  // OMPL_VERSION is "" in Debian's build; the numeric macros are set.
+  p.ompl_version = std::to_string(OMPL_MAJOR_VERSION) + "." + std::to_string(OMPL_MINOR_VERSION) +
+                   "." + std::to_string(OMPL_PATCH_VERSION);
+  p.octomap_version = OrUnknown(NBV_OCTOMAP_VERSION);
+  p.eigen_version = std::to_string(EIGEN_WORLD_VERSION) + "." +
+                    std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION);
+  p.yaml_cpp_version = OrUnknown(NBV_YAML_CPP_VERSION);
+  p.cpu_model = OrUnknown(CpuModel());
+  p.hostname = OrUnknown(Hostname());
+  p.os = OrUnknown(Os());
+  return p;
+}
+
+double PeakRssMb() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: KiB
+}
+
+config::JsonObject ToJsonObject(const Provenance& p) {
+  config::JsonObject libraries;
+  libraries.Add("mujoco", p.mujoco_version)
+      .Add("ceres", p.ceres_version)
+      .Add("ompl", p.ompl_version)
+      .Add("octomap", p.octomap_version)
+      .Add("eigen", p.eigen_version)
+      .Add("yaml_cpp", p.yaml_cpp_version);
+  config::JsonObject out;
+  out.Add("git_revision", p.git_revision)
+      .Add("git_dirty", p.git_dirty)
+      .Add("build_type", p.build_type)
+      .Add("compiler", p.compiler)
+      .Add("libraries", libraries)
+      .Add("cpu_model", p.cpu_model)
+      .Add("hostname", p.hostname)
+      .Add("os", p.os);
+  return out;
+}
+
+}  // namespace nbv::harness

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <string>
+
+#include "core/config/json_writer.h"
+
+namespace nbv::harness {
+
+// Where a result came from (SPEC section 7, summary.json): the source revision, the build, the
+// libraries linked in and the machine that ran it.
+struct Provenance {
+  std::string git_revision;  // 40 hex digits of HEAD at configure time, or "unknown"
+  // Uncommitted changes (tracked or untracked, not ignored) at configure time; false when the
+  // revision is unknown.
+  bool git_dirty = false;
+  std::string build_type;  // CMAKE_BUILD_TYPE, e.g. "Release"; "unknown" when empty
+  std::string compiler;    // e.g. "GCC 12.2.0"
+  // Library versions: MuJoCo from the library at run time (mj_versionString), the others as
+  // compiled against (headers, or the package's CMake config where no header gives one).
+  std::string mujoco_version;
+  std::string ceres_version;
+  std::string ompl_version;
+  std::string octomap_version;
+  std::string eigen_version;
+  std::string yaml_cpp_version;
+  std::string cpu_model;  // "model name" of /proc/cpuinfo, "unknown" where it has none
+  std::string hostname;
+  std::string os;  // uname: system, release and machine, e.g. "Linux 6.1.0-18-amd64 x86_64"
+};
+
+// Reads the compile-time facts and asks the system for the rest. Never fails: a fact that cannot
+// be found is "unknown".
+Provenance GatherProvenance();
+
+// The peak resident set size of this process so far (getrusage ru_maxrss), in MiB.
+double PeakRssMb();
+
+// {"git_revision", "git_dirty", "build_type", "compiler", "libraries": {"mujoco", "ceres",
+// "ompl", "octomap", "eigen", "yaml_cpp"}, "cpu_model", "hostname", "os"}, in that order.
+config::JsonObject ToJsonObject(const Provenance& provenance);
+
+}  // namespace nbv::harness
