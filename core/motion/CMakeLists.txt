@@ -7,6 +7,7 @@ nbv_add_library(nbv_motion
     validity.cc
     map_collision.cc
     path_planner.cc
+    link_primitives.cc
     trajectory.cc
     self_filter.cc
   PUBLIC_DEPS nbv_common nbv_geometry nbv_config

@@ -8,6 +8,7 @@
 #include "core/config/archive.h"
 #include "core/geometry/pose.h"
 #include "core/geometry/voxel_set.h"
+#include "core/motion/link_primitives.h"
 #include "core/motion/robot_model.h"
 #include "core/motion/validity.h"
 
@@ -66,23 +67,13 @@ class MapCollisionChecker final : public CollisionChecker {
   int num_shapes() const { return static_cast<int>(shapes_.size()); }
 
  private:
-  // A primitive of a moving link with the padding applied.
-  struct Shape {
-    int link = -1;
-    RobotShape::Type type = RobotShape::Type::kBox;
-    Pose T_L_S = Pose::Identity();
-    Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();  // box
-    double radius = 0.0;                                     // cylinder, sphere
-    double half_length = 0.0;                                // cylinder, along local z
-  };
-
-  bool ShapeHits(const Shape& shape, const Pose& T_W_S) const;
+  bool ShapeHits(const LinkPrimitive& shape, const Pose& T_W_S) const;
 
   const RobotModel* robot_;
   VoxelSet occupied_;
   MapCollisionConfig config_;
-  double cell_radius_;  // sqrt(3) / 2 * resolution
-  std::vector<Shape> shapes_;
+  double cell_radius_;                 // sqrt(3) / 2 * resolution
+  std::vector<LinkPrimitive> shapes_;  // of the moving links, padded, distal links first
 };
 
 }  // namespace nbv::motion

@@ -14,12 +14,9 @@ namespace {
 // A primitive at q: the world-to-shape rotation and translation, and the world AABB of the padded
 // primitive.
 struct PlacedShape {
-  RobotShape::Type type = RobotShape::Type::kBox;
+  const LinkPrimitive* primitive = nullptr;
   Eigen::Matrix3d R_S_W = Eigen::Matrix3d::Identity();
   Eigen::Vector3d t_W_S = Eigen::Vector3d::Zero();
-  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
-  double radius = 0.0;
-  double half_length = 0.0;
   Eigen::Vector3d lo_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d hi_W = Eigen::Vector3d::Zero();
 };
@@ -30,63 +27,14 @@ inline bool InBox(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eig
          p.z() >= lo.z() && p.z() <= hi.z();
 }
 
-// Whether p_W lies within `padding` of the primitive (padding2 = padding^2).
-inline bool WithinPadding(const PlacedShape& s, const Eigen::Vector3d& p_W, double padding,
-                          double padding2) {
-  const Eigen::Vector3d p = s.R_S_W * (p_W - s.t_W_S);
-  switch (s.type) {
-    case RobotShape::Type::kBox:
-      return (p.cwiseAbs() - s.half_extents).cwiseMax(0.0).squaredNorm() <= padding2;
-    case RobotShape::Type::kCylinder: {
-      const double axial = std::max(0.0, std::abs(p.z()) - s.half_length);
-      const double radial2 = p.x() * p.x() + p.y() * p.y();
-      double radial = 0.0;
-      if (radial2 > s.radius * s.radius) radial = std::sqrt(radial2) - s.radius;
-      return radial * radial + axial * axial <= padding2;
-    }
-    case RobotShape::Type::kSphere: {
-      const double reach = s.radius + padding;
-      return p.squaredNorm() <= reach * reach;
-    }
-  }
-  return false;
-}
-
 }  // namespace
 
 SelfFilter::SelfFilter(const RobotModel& robot, const SelfFilterConfig& config)
     : robot_(&robot), config_(config) {
   config::CheckConfig(config_, "SelfFilterConfig");
-  const std::vector<RobotLink>& links = robot.links();
-  // A link moves when its own joint or one on its path from the root has a dof; parents come
-  // before children.
-  std::vector<bool> moves(links.size(), false);
-  for (size_t l = 0; l < links.size(); ++l) {
-    const RobotLink& link = links[l];
-    moves[l] = link.dof >= 0 || (link.parent >= 0 && moves[static_cast<size_t>(link.parent)]);
-  }
-  for (size_t l = 0; l < links.size(); ++l) {
-    if (!moves[l] && !config_.include_fixed_links) continue;
-    for (const RobotShape& s : links[l].collisions) {
-      Shape shape;
-      shape.link = static_cast<int>(l);
-      shape.type = s.type;
-      shape.T_L_S = s.T_L_S;
-      switch (s.type) {
-        case RobotShape::Type::kBox:
-          shape.half_extents = 0.5 * s.size;
-          break;
-        case RobotShape::Type::kCylinder:
-          shape.radius = s.size.x();
-          shape.half_length = 0.5 * s.size.y();
-          break;
-        case RobotShape::Type::kSphere:
-          shape.radius = s.size.x();
-          break;
-      }
-      shapes_.push_back(shape);
-    }
-  }
+  std::vector<bool> use = MovingLinks(robot);
+  if (config_.include_fixed_links) use.assign(use.size(), true);
+  shapes_ = CollectPrimitives(robot, use, /*grow_m=*/0.0, /*distal_first=*/false);
 }
 
 void SelfFilter::Classify(const Eigen::VectorXd& q, const std::vector<Eigen::Vector3d>& points_W,
@@ -102,34 +50,13 @@ void SelfFilter::Classify(const Eigen::VectorXd& q, const std::vector<Eigen::Vec
   placed.reserve(shapes_.size());
   Eigen::Vector3d lo_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi_W = -lo_W;
-  for (const Shape& shape : shapes_) {
+  for (const LinkPrimitive& shape : shapes_) {
     const Pose T_W_S = T_W_L[static_cast<size_t>(shape.link)] * shape.T_L_S;
     PlacedShape s;
-    s.type = shape.type;
+    s.primitive = &shape;
     s.R_S_W = T_W_S.linear().transpose();
     s.t_W_S = T_W_S.translation();
-    s.half_extents = shape.half_extents;
-    s.radius = shape.radius;
-    s.half_length = shape.half_length;
-    const Eigen::Matrix3d R_W_S = T_W_S.linear();
-    // Half extents of the primitive's world AABB.
-    Eigen::Vector3d e = Eigen::Vector3d::Zero();
-    switch (shape.type) {
-      case RobotShape::Type::kBox:
-        e = R_W_S.cwiseAbs() * shape.half_extents;
-        break;
-      case RobotShape::Type::kCylinder: {
-        const Eigen::Vector3d axis = R_W_S.col(2);
-        for (int i = 0; i < 3; ++i) {
-          e[i] = std::abs(axis[i]) * shape.half_length +
-                 shape.radius * std::sqrt(std::max(0.0, 1.0 - axis[i] * axis[i]));
-        }
-        break;
-      }
-      case RobotShape::Type::kSphere:
-        e = Eigen::Vector3d::Constant(shape.radius);
-        break;
-    }
+    Eigen::Vector3d e = WorldHalfExtents(shape, T_W_S.linear());
     // A hair of slack so that rounding in the rotation never rejects a point the exact test
     // accepts.
     e += Eigen::Vector3d::Constant(pad + 1e-9);
@@ -145,7 +72,8 @@ void SelfFilter::Classify(const Eigen::VectorXd& q, const std::vector<Eigen::Vec
     const Eigen::Vector3d& p = points_W[i];
     if (!InBox(p, lo_W, hi_W)) continue;
     for (const PlacedShape& s : placed) {
-      if (InBox(p, s.lo_W, s.hi_W) && WithinPadding(s, p, pad, pad2)) {
+      if (InBox(p, s.lo_W, s.hi_W) &&
+          SquaredDistance(*s.primitive, s.R_S_W * (p - s.t_W_S)) <= pad2) {
         (*is_robot)[i] = 1;
         break;
       }

@@ -9,6 +9,7 @@
 #include "core/config/archive.h"
 #include "core/geometry/point_cloud.h"
 #include "core/geometry/pose.h"
+#include "core/motion/link_primitives.h"
 #include "core/motion/robot_model.h"
 
 namespace nbv::motion {
@@ -67,21 +68,13 @@ class SelfFilter {
   int num_shapes() const { return static_cast<int>(shapes_.size()); }
 
  private:
-  struct Shape {
-    int link = -1;
-    RobotShape::Type type = RobotShape::Type::kBox;
-    Pose T_L_S = Pose::Identity();
-    Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();  // box
-    double radius = 0.0;                                     // cylinder, sphere
-    double half_length = 0.0;                                // cylinder, along local z
-  };
   // (*is_robot)[i] = 1 where points_W[i] is the robot's at q, else 0.
   void Classify(const Eigen::VectorXd& q, const std::vector<Eigen::Vector3d>& points_W,
                 std::vector<std::uint8_t>* is_robot) const;
 
   const RobotModel* robot_;
   SelfFilterConfig config_;
-  std::vector<Shape> shapes_;
+  std::vector<LinkPrimitive> shapes_;  // unpadded; the padding is a distance
 };
 
 }  // namespace nbv::motion
