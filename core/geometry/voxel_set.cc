@@ -94,6 +94,16 @@ void VoxelSet::Insert(const Eigen::Vector3i& cell) {
   cell_bounds_.extend(cell);
 }
 
+void VoxelSet::Erase(const Eigen::Vector3i& cell) {
+  if (!InExtent(cell)) return;
+  const Eigen::Vector3i local = cell - min_cell_;
+  std::uint64_t& word = words_[WordIndex(local)];
+  const std::uint64_t bit = std::uint64_t{1} << (local.x() & 63);
+  if ((word & bit) == 0) return;
+  word &= ~bit;
+  --count_;
+}
+
 Eigen::AlignedBox3d VoxelSet::ExtentBox() const {
   if ((dims_.array() == 0).any()) return Eigen::AlignedBox3d();
   return Eigen::AlignedBox3d(min_cell_.cast<double>() * resolution_m_,

@@ -61,6 +61,9 @@ class VoxelSet {
   bool Contains(const Eigen::Vector3d& p) const;
   // NBV_CHECK: the cell lies in the extent. Inserting a member again changes nothing.
   void Insert(const Eigen::Vector3i& cell);
+  // Removes the cell if it is a member (a cell outside the extent is never one). cell_bounds()
+  // keeps its extent: it stays a box holding every member, not necessarily the smallest.
+  void Erase(const Eigen::Vector3i& cell);
 
   // --- Bounds ---
   // The world box of the extent (empty box when the extent is).

@@ -45,12 +45,32 @@ bool MapCollisionChecker::InCollision(const Eigen::VectorXd& q) const {
   if (occupied_.empty() || shapes_.empty()) return false;
   const std::vector<Pose> T_W_L = robot_->LinkPoses(q);
   for (const LinkPrimitive& shape : shapes_) {
-    if (ShapeHits(shape, T_W_L[static_cast<size_t>(shape.link)] * shape.T_L_S)) return true;
+    const Pose T_W_S = T_W_L[static_cast<size_t>(shape.link)] * shape.T_L_S;
+    if (ForEachTouchedCell(shape, T_W_S, [](const Eigen::Vector3i&) { return true; })) return true;
   }
   return false;
 }
 
-bool MapCollisionChecker::ShapeHits(const LinkPrimitive& shape, const Pose& T_W_S) const {
+int MapCollisionChecker::ClearCellsTouching(const Eigen::VectorXd& q) {
+  NBV_CHECK_MSG(q.size() == robot_->num_dofs(), "MapCollisionChecker: q has the wrong size");
+  if (occupied_.empty()) return 0;
+  std::vector<Eigen::Vector3i> touched;
+  const std::vector<Pose> T_W_L = robot_->LinkPoses(q);
+  for (const LinkPrimitive& shape : shapes_) {
+    ForEachTouchedCell(shape, T_W_L[static_cast<size_t>(shape.link)] * shape.T_L_S,
+                       [&](const Eigen::Vector3i& cell) {
+                         touched.push_back(cell);
+                         return false;
+                       });
+  }
+  const size_t before = occupied_.count();
+  for (const Eigen::Vector3i& cell : touched) occupied_.Erase(cell);
+  return static_cast<int>(before - occupied_.count());
+}
+
+template <typename Visit>
+bool MapCollisionChecker::ForEachTouchedCell(const LinkPrimitive& shape, const Pose& T_W_S,
+                                             Visit&& visit) const {
   const Eigen::Matrix3d R_W_S = T_W_S.linear();
   const Eigen::Matrix3d R_S_W = R_W_S.transpose();
   const Eigen::Vector3d t = T_W_S.translation();
@@ -70,7 +90,7 @@ bool MapCollisionChecker::ShapeHits(const LinkPrimitive& shape, const Pose& T_W_
     return R_S_W * (p_W - t);
   };
   return occupied_.AnyInRange(lo, hi, [&](const Eigen::Vector3i& cell) {
-    return SquaredDistance(shape, local(cell)) <= c2;
+    return SquaredDistance(shape, local(cell)) <= c2 && visit(cell);
   });
 }
 

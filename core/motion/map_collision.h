@@ -61,13 +61,21 @@ class MapCollisionChecker final : public CollisionChecker {
   bool InCollision(const Eigen::VectorXd& q) const override;
   std::string name() const override { return "occupancy map"; }
 
+  // Removes from the snapshot every cell that the robot at q touches (by the test InCollision
+  // makes) and returns how many: the robot is where it is, so what it overlaps there (leaves it
+  // brushes, cells seen next to it) must not make its own start state invalid.
+  int ClearCellsTouching(const Eigen::VectorXd& q);
+
   const VoxelSet& occupied() const { return occupied_; }
   const MapCollisionConfig& config() const { return config_; }
   // Number of primitives tested per check (those of links that move with some dof).
   int num_shapes() const { return static_cast<int>(shapes_.size()); }
 
  private:
-  bool ShapeHits(const LinkPrimitive& shape, const Pose& T_W_S) const;
+  // Calls visit(cell) for every snapshot cell the shape at T_W_S touches until visit returns
+  // true; returns whether it did.
+  template <typename Visit>
+  bool ForEachTouchedCell(const LinkPrimitive& shape, const Pose& T_W_S, Visit&& visit) const;
 
   const RobotModel* robot_;
   VoxelSet occupied_;

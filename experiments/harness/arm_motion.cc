@@ -35,6 +35,11 @@ void ArmMotion::SetOccupied(VoxelSet occupied) {
   validity_.Add(map_.get());
 }
 
+int ArmMotion::SetOccupied(VoxelSet occupied, const Eigen::VectorXd& q_robot) {
+  SetOccupied(std::move(occupied));
+  return map_->ClearCellsTouching(q_robot);
+}
+
 motion::ReachabilityResult ArmMotion::Reach(const Pose& T_W_C, const Eigen::VectorXd& q_current,
                                             Rng& rng) const {
   return reachability_.Query(T_W_C, q_current, rng, &validity_);

@@ -66,6 +66,9 @@ class ArmMotion {
 
   // Replaces the perceived obstacles with a new snapshot of occupied cells (empty: none).
   void SetOccupied(VoxelSet occupied);
+  // The same, without the cells the robot at q_robot touches (MapCollisionChecker::
+  // ClearCellsTouching); returns how many were dropped.
+  int SetOccupied(VoxelSet occupied, const Eigen::VectorXd& q_robot);
 
   // Valid joints that put the camera at T_W_C, nearest to q_current.
   motion::ReachabilityResult Reach(const Pose& T_W_C, const Eigen::VectorXd& q_current,

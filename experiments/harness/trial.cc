@@ -160,7 +160,9 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
       WriteTextFile((dir / "views.csv").string(), ViewsCsv(result.views));
       if (options.progress) options.progress(row, config);
       // The perceived obstacles for the motion planner (not viewpoint planning time).
-      arm.SetOccupied(mapping::OccupiedVoxels(reconstruction.occupancy()));
+      // Cells the arm touches where it stands are dropped: they cannot keep it from leaving.
+      result.cleared_cells +=
+          arm.SetOccupied(mapping::OccupiedVoxels(reconstruction.occupancy()), q);
     }
 
     // Plan: from "map updated" to "ranked candidate list ready".
@@ -190,7 +192,13 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
       if (config.max_motion_attempts > 0 && attempts >= config.max_motion_attempts) break;
       ++attempts;
       const MovePlan move = arm.PlanTo(candidate.T_W_C, q, motion_rng);
-      if (!move.planned()) continue;
+      if (!move.planned()) {
+        ++result.motion_failures[move.outcome == MoveOutcome::kUnreachable
+                                     ? "unreachable"
+                                     : motion::PlanOutcomeName(move.plan.outcome)];
+        result.last_motion_failure = move.reason;
+        continue;
+      }
       const double duration_s = move.trajectory.duration_s();
       if (plan_length_s + duration_s > config.budget_s) {
         over_budget = true;
@@ -226,12 +234,13 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
     ++result.failed_iterations;
     sense = false;
     if (++consecutive_failures >= config.max_consecutive_failures) {
-      result.end_reason = "no executable viewpoint in " +
-                          std::to_string(config.max_consecutive_failures) +
-                          " iterations in a row (last: " +
-                          (plan.ranked.empty() ? "no candidate: " + plan.note
-                                               : std::to_string(attempts) + " candidates failed") +
-                          ")";
+      result.end_reason =
+          "no executable viewpoint in " + std::to_string(config.max_consecutive_failures) +
+          " iterations in a row (last: " +
+          (plan.ranked.empty() ? "no candidate: " + plan.note
+                               : std::to_string(attempts) + " candidates failed, the last with " +
+                                     result.last_motion_failure) +
+          ")";
       break;
     }
   }
@@ -277,6 +286,10 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
   summary.Add("plan_length_s", result.plan_length_s);
   summary.Add("failed_iterations", result.failed_iterations);
   summary.Add("contacts", result.contacts);
+  summary.Add("cleared_cells", result.cleared_cells);
+  config::JsonObject failures;
+  for (const auto& [cause, count] : result.motion_failures) failures.Add(cause, count);
+  summary.Add("motion_failures", failures);
   summary.Add("metrics", metrics);
   summary.Add("timing", timing);
   summary.Add("wall_time_s", result.wall_time_s);

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,12 @@ struct TrialResult {
   double wall_time_s = 0.0;
   int failed_iterations = 0;  // iterations in which no candidate executed
   int contacts = 0;
+  // Candidates the motion stage could not execute, by cause ("unreachable", "start_invalid",
+  // "goal_invalid", "no_path", "invalid_input"), and the last such reason in words.
+  std::map<std::string, int> motion_failures;
+  std::string last_motion_failure;
+  // Occupied cells the arm touched where it stood, dropped from the motion planner's obstacles.
+  int cleared_cells = 0;
   std::vector<double> planning_ms;           // every planning iteration
   std::vector<double> targeted_planning_ms;  // NBV-SC iterations that used the targeted branch
 };

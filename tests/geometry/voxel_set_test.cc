@@ -89,6 +89,19 @@ TEST(VoxelSetTest, WithMinNeighborsDropsCellsWithTooFewOccupiedNeighbours) {
   EXPECT_EQ(set.WithMinNeighbors(1).resolution_m(), 0.01);
 }
 
+TEST(VoxelSetTest, EraseRemovesMembersOnlyAndKeepsTheRest) {
+  VoxelSet set = VoxelSet::FromCells(0.01, {{0, 0, 0}, {3, 1, 2}, {70, 1, 2}});
+  set.Erase(Eigen::Vector3i(3, 1, 2));
+  EXPECT_FALSE(set.Contains(Eigen::Vector3i(3, 1, 2)));
+  EXPECT_EQ(set.count(), 2u);
+  set.Erase(Eigen::Vector3i(3, 1, 2));        // not a member any more
+  set.Erase(Eigen::Vector3i(500, 500, 500));  // outside the extent
+  set.Erase(Eigen::Vector3i(1, 0, 0));        // in the extent, never a member
+  EXPECT_EQ(set.count(), 2u);
+  EXPECT_TRUE(set.Contains(Eigen::Vector3i(0, 0, 0)));
+  EXPECT_TRUE(set.Contains(Eigen::Vector3i(70, 1, 2))) << "a cell in another word of the row";
+}
+
 TEST(VoxelSetTest, CountIgnoresRepeatedInsertsAndBoundsFollowMembers) {
   VoxelSet set(0.1, Eigen::Vector3i(-10, -10, -10), Eigen::Vector3i(20, 20, 20));
   EXPECT_TRUE(set.Bounds().isEmpty());

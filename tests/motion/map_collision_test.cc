@@ -336,6 +336,20 @@ TEST(MapCollisionTest, IsolatedCellIsIgnoredByDefaultButTwoTouchingCellsCount) {
   EXPECT_TRUE(pair.InCollision(Zero(StaticArm())));
 }
 
+// The arm's own start: cells it touches at q are dropped, others stay, and q becomes free.
+TEST(MapCollisionTest, ClearCellsTouchingDropsOnlyTheCellsTheRobotTouchesAtQ) {
+  mapping::OccupancyMap map;
+  map.Insert({kUpperArmCentre_W}, {}, Eigen::Vector3d(0.2125, 0.6, 1.0225));
+  map.Insert({Eigen::Vector3d(0.2125, 0.6, 1.5)}, {}, Eigen::Vector3d(0.2125, 0.6, 2.0));
+  MapCollisionChecker checker(StaticArm(), mapping::OccupiedVoxels(map), EveryCell());
+  ASSERT_EQ(checker.occupied().count(), 2u);
+  ASSERT_TRUE(checker.InCollision(Zero(StaticArm())));
+  EXPECT_EQ(checker.ClearCellsTouching(Zero(StaticArm())), 1);
+  EXPECT_EQ(checker.occupied().count(), 1u) << "the cell 0.5 m above the arm stays";
+  EXPECT_FALSE(checker.InCollision(Zero(StaticArm())));
+  EXPECT_EQ(checker.ClearCellsTouching(Zero(StaticArm())), 0);
+}
+
 TEST(MapCollisionConfigTest, NegativePaddingAborts) {
   MapCollisionConfig config;
   config.padding_m = -0.01;
