@@ -340,12 +340,22 @@ Path SearchRrtConnect(CountingValidity* validity, const Eigen::VectorXd& start,
   planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
   planner->setup();
 
-  const ob::PlannerStatus status =
-      planner->solve(ob::timedPlannerTerminationCondition(config.time_limit_s));
+  // The search ends at the first of: a path, max_search_checks validity checks (deterministic),
+  // time_limit_s of wall time (a safety bound that should not bind on a typical machine).
+  const std::int64_t checks_at_start = *validity->checks();
+  const std::int64_t max_checks = config.max_search_checks;
+  const ob::PlannerTerminationCondition check_budget([validity, checks_at_start, max_checks] {
+    return max_checks > 0 && *validity->checks() - checks_at_start >= max_checks;
+  });
+  const ob::PlannerStatus status = planner->solve(ob::plannerOrTerminationCondition(
+      check_budget, ob::timedPlannerTerminationCondition(config.time_limit_s)));
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !problem->hasExactSolution()) {
+    const bool budget_spent = max_checks > 0 && *validity->checks() - checks_at_start >= max_checks;
     *message =
         status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION
-            ? "no path found within " + std::to_string(config.time_limit_s) + " s"
+            ? (budget_spent
+                   ? "no path found within " + std::to_string(max_checks) + " validity checks"
+                   : "no path found within " + std::to_string(config.time_limit_s) + " s")
             : std::string("RRTConnect: ") + status.asString();
     return {};
   }

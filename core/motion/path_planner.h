@@ -16,6 +16,13 @@ struct PathPlannerConfig {
   // Wall-clock limit of the RRTConnect search (SPEC: 1 s per query). Shortcutting is bounded by
   // attempts, not by time.
   double time_limit_s = 1.0;
+  // The search also ends after this many validity checks (0: no such bound). This bound, not the
+  // clock, is what normally ends a search that finds nothing, so that a trial gives the same
+  // paths on every run and machine: with the wall-clock limit alone, a query that succeeded just
+  // before the limit in one run failed just after it in another, and the two runs of the same
+  // trial parted. 60 000 checks take about 0.4-0.6 s here (6-10 us per check against the static
+  // world and the map), inside the 1 s limit.
+  int max_search_checks = 60000;
   // A straight segment counts as valid when states along it no farther apart than this
   // (joint-space Euclidean distance, rad and m mixed as in the baseline) and both ends are valid.
   double validity_resolution = 0.01;
@@ -30,6 +37,7 @@ struct PathPlannerConfig {
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("time_limit_s", &time_limit_s, config::Range{0.0, 3600.0, true, false});
+    a->Visit("max_search_checks", &max_search_checks, config::Range::Closed(0, 1000000000));
     a->Visit("validity_resolution", &validity_resolution, config::Range{0.0, 1.0, true, false});
     a->Visit("range", &range, config::Range::Closed(0.0, 100.0));
     a->Visit("simplify", &simplify);
@@ -65,8 +73,9 @@ struct PlanResult {
 // A collision-free joint-space path from start to goal, or why there is none. The joint space is
 // bounded by validity.robot()'s joint limits; states are checked with validity.IsValid. A
 // straight start-goal segment that is valid is returned as is; otherwise RRTConnect searches
-// until it connects or time_limit_s passes, and the path is shortcut. Deterministic: the same
-// inputs and seed give the same path, independent of timing, unless the time limit is hit.
+// until it connects, max_search_checks validity checks are spent or time_limit_s passes, and the
+// path is shortcut. Deterministic: the same inputs and seed give the same path, independent of
+// timing, unless the wall-clock limit binds before the check budget.
 // Requires a valid config (NBV_CHECK). Not thread-safe with respect to `validity`'s checkers;
 // concurrent queries with separate checkers are fine.
 PlanResult PlanPath(const StateValidity& validity, const Eigen::VectorXd& start,

@@ -225,11 +225,30 @@ TEST_F(PathPlannerTest, EnclosedGoalIsNoPathWithinTheTimeLimit) {
   ASSERT_TRUE(validity.IsValid(goal_));
   PathPlannerConfig config = config_;
   config.time_limit_s = 0.2;
+  config.max_search_checks = 0;  // only the clock ends the search
   const PlanResult result = PlanPath(validity, start_, goal_, config, 1);
   EXPECT_EQ(result.outcome, PlanOutcome::kNoPath);
-  EXPECT_NE(result.message.find("no path found within"), std::string::npos) << result.message;
+  EXPECT_NE(result.message.find("no path found within 0.2"), std::string::npos) << result.message;
   EXPECT_TRUE(result.path.empty());
   EXPECT_GE(result.planning_time_s, 0.2);
+}
+
+// The check budget, not the clock, ends a fruitless search: the same number of checks and the
+// same message on every run.
+TEST_F(PathPlannerTest, EnclosedGoalIsNoPathAfterTheCheckBudgetDeterministically) {
+  const JointShell shell(goal_, 0.05, 0.3);
+  StateValidity validity(robot_);
+  validity.Add(&shell);
+  PathPlannerConfig config = config_;
+  config.time_limit_s = 60.0;
+  config.max_search_checks = 5000;
+  const PlanResult first = PlanPath(validity, start_, goal_, config, 1);
+  const PlanResult second = PlanPath(validity, start_, goal_, config, 1);
+  EXPECT_EQ(first.outcome, PlanOutcome::kNoPath);
+  EXPECT_NE(first.message.find("within 5000 validity checks"), std::string::npos) << first.message;
+  EXPECT_GE(first.validity_checks, 5000);
+  EXPECT_EQ(first.validity_checks, second.validity_checks);
+  EXPECT_LT(first.planning_time_s, 30.0) << "the budget, not the 60 s clock, ended it";
 }
 
 TEST_F(PathPlannerTest, WrongSizeOrNonFiniteInputIsInvalidInput) {
