@@ -5,14 +5,15 @@
 #   (B) tests:    bash scripts/install-deps.sh && cmake --preset release && cmake --build --preset release
 #                 && ctest --preset release
 #   (A) main job: bash scripts/install-deps.sh && cmake --preset release && cmake --build --preset release
-#                 && ./build/release/nbvsc render --scenario scenarios/scenario1.yaml --out out/render1
+#                 && ./build/release/nbvsc trial --scenario scenarios/scenario1.yaml --planner nbvsc --seed 0
+#                    --out out/trial1
 # Run as root on a Debian 12 host. See --help.
 set -euo pipefail
 
 readonly SUITE=bookworm
 readonly CLONE_IN_CHROOT=/root/nbvsc
-readonly RENDER_DIR=out/render1
-readonly RENDER_FILES=(rgb.png depth.png fruit_mask.png segmentation.png cloud.ply overview.png)
+readonly RENDER_DIR=out/trial1
+readonly RENDER_FILES=(views.csv fruits.csv summary.json tsdf_surface.ply superellipsoids.ply)
 readonly MIN_FREE_GB=8   # chroot with all packages + build tree is ~4-5 GB
 
 # The two README commands, split at their '&&' so each part gets its own exit code and duration.
@@ -27,11 +28,11 @@ readonly CMD_A=(
   "bash scripts/install-deps.sh"
   "cmake --preset release"
   "cmake --build --preset release"
-  "./build/release/nbvsc render --scenario scenarios/scenario1.yaml --out ${RENDER_DIR}"
+  "./build/release/nbvsc trial --scenario scenarios/scenario1.yaml --planner nbvsc --seed 0 --out ${RENDER_DIR}"
 )
 
 readonly STEP_NAMES_B=(B1-install-deps B2-configure B3-build B4-ctest)
-readonly STEP_NAMES_A=(A1-install-deps A2-configure A3-build A4-render)
+readonly STEP_NAMES_A=(A1-install-deps A2-configure A3-build A4-trial)
 
 SCRIPT_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 REPO_ROOT=""   # set in main, once git is sure to be there
@@ -47,7 +48,7 @@ Builds a bare Debian 12 (${SUITE}, debootstrap --variant=minbase) root, copies a
 this repository's committed HEAD (not the working tree) to ${CLONE_IN_CHROOT} inside it, and runs the
 README's test command (B) and then its main job (A) there in a chroot, as root, non-interactively,
 with no GPU and no display. All output is also written to the log file. Ends with a summary (each
-step's exit code and duration, the ctest summary line, the render outputs) and exits non-zero if any
+step's exit code and duration, the ctest summary line, the trial outputs) and exits non-zero if any
 step failed.
 
 The pristine debootstrapped base is cached as a tarball and unpacked into a fresh root on each run;
@@ -62,7 +63,7 @@ Options (environment variable in brackets):
   --base FILE         cached base tarball                     [FRESH_DEBIAN_BASE,
                                                                default SCRATCH/fresh-debian-base-${SUITE}-ARCH.tar.gz]
   --out DIR           copy ${RENDER_DIR} here before the root is removed
-                                                              [FRESH_DEBIAN_OUT,  default SCRATCH/fresh-debian-render1]
+                                                              [FRESH_DEBIAN_OUT,  default SCRATCH/fresh-debian-trial1]
   --mirror URL        Debian mirror                           [FRESH_DEBIAN_MIRROR, default: from this host's apt sources]
   --rebuild-base      debootstrap a new base even if the tarball exists
   --keep-root         leave the chroot folder (unmounted) for inspection
@@ -112,7 +113,7 @@ parse_args() {
   ROOT=${ROOT:-$SCRATCH/fresh-debian}
   LOG=${LOG:-$SCRATCH/fresh-debian.log}
   BASE=${BASE:-$SCRATCH/fresh-debian-base-${SUITE}-${ARCH}.tar.gz}
-  OUT_COPY=${OUT_COPY:-$SCRATCH/fresh-debian-render1}
+  OUT_COPY=${OUT_COPY:-$SCRATCH/fresh-debian-trial1}
   # Canonical absolute path: the mount and process checks compare against it.
   ROOT=$(realpath -m "$ROOT")
   case "$ROOT" in
@@ -421,7 +422,7 @@ clone_repo() {
 # ---------------------------------------------------------------------------------------------------
 # Checks and summary
 
-check_render_outputs() {
+check_job_outputs() {
   local dir="$ROOT$CLONE_IN_CHROOT/$RENDER_DIR" f ok=0
   for f in "${RENDER_FILES[@]}"; do
     if [ ! -s "$dir/$f" ]; then
@@ -430,6 +431,10 @@ check_render_outputs() {
       echo "  NOT A PNG $RENDER_DIR/$f"; ok=1
     elif [[ $f == *.ply ]] && [ "$(head -c 3 "$dir/$f")" != ply ]; then
       echo "  NOT A PLY $RENDER_DIR/$f"; ok=1
+    elif [[ $f == *.json ]] && [ "$(head -c 1 "$dir/$f")" != "{" ]; then
+      echo "  NOT JSON $RENDER_DIR/$f"; ok=1
+    elif [[ $f == *.csv ]] && [ "$(wc -l < "$dir/$f")" -lt 2 ]; then
+      echo "  NO ROWS $RENDER_DIR/$f"; ok=1
     else
       echo "  ok $RENDER_DIR/$f ($(du -h "$dir/$f" | cut -f1))"
     fi
@@ -458,8 +463,8 @@ print_summary() {
   echo "ctest:   ${line:-(ctest did not run)}"
   line=$(step_output "A1-install-deps" | grep -E "^install-deps:" | tail -1 || true)
   echo "2nd install-deps: ${line:-(did not run)}"
-  echo "render outputs (${RENDER_DIR}):"
-  if ! check_render_outputs; then failed=1; fi
+  echo "trial outputs (${RENDER_DIR}):"
+  if ! check_job_outputs; then failed=1; fi
   [ "$RUN_COMPLETE" -eq 1 ] || { echo "NOT ALL STEPS RAN"; failed=1; }
   if [ "$failed" -eq 0 ]; then echo "RESULT: PASS"; else echo "RESULT: FAIL"; fi
   echo "==================================================================="
