@@ -9,6 +9,8 @@ packages=(
   libmujoco-dev libosmesa6-dev libgl-dev libopengl-dev libegl-dev libqhull-dev
   libeigen3-dev liboctomap-dev libceres-dev libompl-dev liburdfdom-dev libyaml-cpp-dev
   libnanoflann-dev libpng-dev libgtest-dev libgmock-dev libbenchmark-dev
+  # OMPL's CMake config links these three, but libompl-dev does not depend on them.
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   clang-format
 )
 
