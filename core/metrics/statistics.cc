@@ -114,6 +114,17 @@ double AsymptoticPValue(double u, const Ranking& ranking, int n_x, int n_y,
 
 }  // namespace
 
+double Median(const std::vector<double>& values) {
+  std::vector<double> finite;
+  for (const double v : values) {
+    if (std::isfinite(v)) finite.push_back(v);
+  }
+  if (finite.empty()) return 0.0;
+  std::sort(finite.begin(), finite.end());
+  const size_t n = finite.size();
+  return n % 2 == 1 ? finite[n / 2] : 0.5 * (finite[n / 2 - 1] + finite[n / 2]);
+}
+
 MeanSe ComputeMeanSe(const std::vector<double>& values) {
   MeanSe result;
   double sum = 0.0;

@@ -17,6 +17,10 @@ struct MeanSe {
 // Non-finite values are excluded (and counted), never propagated.
 MeanSe ComputeMeanSe(const std::vector<double>& values);
 
+// The median of the finite values (the mean of the two middle ones for an even count); 0 when
+// there is none.
+double Median(const std::vector<double>& values);
+
 // Mann-Whitney U statistic of x: the number of pairs (x_i, y_j) with x_i > y_j, plus 0.5 for each
 // tied pair (scipy's U1). U of y is n_x n_y - U of x. NaN values are excluded (infinities are
 // ordinary values for a rank test).

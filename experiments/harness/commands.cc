@@ -18,6 +18,7 @@
 #include "core/common/rng.h"
 #include "core/common/timer.h"
 #include "core/config/yaml_archive.h"
+#include "core/metrics/statistics.h"
 #include "core/motion/ur_ik.h"
 #include "core/perception/depth_to_cloud.h"
 #include "core/perception/fruit_mask.h"
@@ -321,10 +322,8 @@ std::string TimingReport(const std::vector<ViewTiming>& timings) {
   const auto stage = [&](const char* name, double ViewTiming::*field, double target_ms) {
     std::vector<double> ms;
     for (const ViewTiming& t : timings) ms.push_back(t.*field);
-    std::sort(ms.begin(), ms.end());
-    const size_t n = ms.size();
-    const double median = n % 2 == 1 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
-    return std::string(name) + " " + Fixed(median, 1) + " / " + Fixed(ms.back(), 1) +
+    return std::string(name) + " " + Fixed(metrics::Median(ms), 1) + " / " +
+           Fixed(*std::max_element(ms.begin(), ms.end()), 1) +
            " ms (target <= " + Fixed(target_ms, 0) + ")";
   };
   return "timing per view, single-threaded, median / max: " +
@@ -668,12 +667,10 @@ int RunTrialCommand(const std::vector<std::string>& args, std::ostream& out, std
       << Fixed(100 * last.mean_accuracy_fitted, 1) << " % (fitted GT), Chamfer r->t "
       << Fixed(last.chamfer_reconstruction_to_truth_mm, 2) << " mm, contacts " << result.contacts
       << "\n";
-  std::vector<double> planning = result.planning_ms;
-  std::sort(planning.begin(), planning.end());
-  out << "viewpoint planning median "
-      << Fixed(planning.empty() ? 0 : planning[planning.size() / 2], 1) << " ms over "
-      << planning.size() << " iterations; wall time " << Fixed(result.wall_time_s, 1)
-      << " s\nwrote " << out_dir << "/{views.csv,fruits.csv,summary.json"
+  out << "viewpoint planning median " << Fixed(metrics::Median(result.planning_ms), 1)
+      << " ms over " << result.planning_ms.size() << " iterations; wall time "
+      << Fixed(result.wall_time_s, 1) << " s\nwrote " << out_dir
+      << "/{views.csv,fruits.csv,summary.json"
       << (config.write_ply ? ",tsdf_surface.ply,superellipsoids.ply" : "") << "}\n";
   return 0;
 }

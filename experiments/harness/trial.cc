@@ -9,6 +9,7 @@
 #include "core/common/timer.h"
 #include "core/config/json_writer.h"
 #include "core/mapping/occupied_voxels.h"
+#include "core/metrics/statistics.h"
 #include "core/perception/depth_to_cloud.h"
 #include "core/perception/fruit_mask.h"
 #include "core/planning/planners.h"
@@ -25,20 +26,6 @@ namespace nbv::harness {
 namespace {
 
 namespace fs = std::filesystem;
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
-double Mean(const std::vector<double>& values) {
-  if (values.empty()) return 0.0;
-  double sum = 0.0;
-  for (const double v : values) sum += v;
-  return sum / static_cast<double>(values.size());
-}
 
 void Record(const Evaluation& evaluation, ViewRecord* row) {
   const EvaluationSummary& s = evaluation.summary;
@@ -271,9 +258,9 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
   metrics.Add("chamfer_truth_to_reconstruction_mm", s.mean_chamfer_truth_to_reconstruction_mm);
   metrics.Add("chamfer_mean_mm", s.mean_chamfer_mm);
   config::JsonObject timing;
-  timing.Add("planning_mean_ms", Mean(result.planning_ms));
-  timing.Add("planning_median_ms", Median(result.planning_ms));
-  timing.Add("targeted_planning_median_ms", Median(result.targeted_planning_ms));
+  timing.Add("planning_mean_ms", metrics::ComputeMeanSe(result.planning_ms).mean);
+  timing.Add("planning_median_ms", metrics::Median(result.planning_ms));
+  timing.Add("targeted_planning_median_ms", metrics::Median(result.targeted_planning_ms));
   timing.Add("targeted_iterations", static_cast<int>(result.targeted_planning_ms.size()));
   timing.Add("planning_iterations", static_cast<int>(result.planning_ms.size()));
   config::JsonObject summary;

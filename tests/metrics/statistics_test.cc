@@ -24,6 +24,13 @@ std::vector<double> Nan() { return {std::numeric_limits<double>::quiet_NaN()}; }
 
 // --- Mean and standard error -------------------------------------------------------------------
 
+TEST(MedianTest, OddEvenEmptyAndNonFinite) {
+  EXPECT_EQ(Median({3.0, 1.0, 2.0}), 2.0);
+  EXPECT_EQ(Median({4.0, 1.0, 3.0, 2.0}), 2.5) << "mean of the two middle values";
+  EXPECT_EQ(Median({}), 0.0);
+  EXPECT_EQ(Median({std::nan(""), 5.0, INFINITY, 1.0}), 3.0) << "non-finite values are left out";
+}
+
 TEST(MeanSeTest, KnownNumbers) {
   // {2, 4, 4, 4, 5, 5, 7, 9}: mean 5, sample variance 32 / 7, SE = sqrt(32 / 7 / 8) = sqrt(4 / 7).
   const MeanSe r = ComputeMeanSe({2, 4, 4, 4, 5, 5, 7, 9});
