@@ -19,6 +19,15 @@ function(nbv_add_test name)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# nbv_add_benchmark(<name> SOURCES ... DEPS ...): a Google Benchmark executable in bench/.
+function(nbv_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  nbv_set_warnings(${name})
+endfunction()
+
 function(nbv_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
   if(NBV_WERROR)
