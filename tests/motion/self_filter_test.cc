@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "core/common/error.h"
 #include "core/config/yaml_archive.h"
 
@@ -209,9 +211,12 @@ TEST(SelfFilterDeathTest, NegativePaddingAborts) {
 class PrimitiveRobotTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const std::string dir = ::testing::TempDir();
-    mount_path_ = new std::string(dir + "nbvsc_self_filter_mount.urdf");
-    arm_path_ = new std::string(dir + "nbvsc_self_filter_arm.urdf");
+    // One file pair per process: ctest -j runs the tests of this suite as concurrent processes,
+    // and a shared path let one read the file while another was rewriting it.
+    const std::string stem =
+        ::testing::TempDir() + "nbvsc_self_filter_" + std::to_string(getpid()) + "_";
+    mount_path_ = new std::string(stem + "mount.urdf");
+    arm_path_ = new std::string(stem + "arm.urdf");
     std::ofstream(*mount_path_) << R"(<?xml version="1.0"?>
 <robot name="fixture">
   <link name="world"/>
