@@ -52,9 +52,11 @@ class RadialCost : public ceres::CostFunction {
     double d_t[3];
     double d_q[4];
     const bool want = jacobians != nullptr;
+    const internal::RadialRotation rotation(q);
     for (size_t i = 0; i < points_W_.size(); ++i) {
-      residuals[i] = internal::RadialResidual(points_W_[i], shape, t, q, want ? d_shape : nullptr,
-                                              want ? d_t : nullptr, want ? d_q : nullptr);
+      residuals[i] =
+          internal::RadialResidual(points_W_[i], shape, t, rotation, want ? d_shape : nullptr,
+                                   want ? d_t : nullptr, want ? d_q : nullptr);
       if (!std::isfinite(residuals[i])) return false;
       if (!want) continue;
       if (jacobians[0] != nullptr) std::copy(d_shape, d_shape + kShapeSize, jacobians[0] + i * 5);
@@ -336,17 +338,31 @@ Eigen::Vector3d EstimateCenter(const std::vector<Eigen::Vector3d>& points,
 
 namespace internal {
 
-double RadialResidual(const Eigen::Vector3d& p_W, const double* shape, const double* t,
-                      const double* q, double* d_shape, double* d_t, double* d_q) {
-  // R(q) / |q|^2 is the rotation of q / |q| (what Ceres' QuaternionRotatePoint applies).
+RadialRotation::RadialRotation(const double* q_in) {
+  std::copy(q_in, q_in + 4, q);
   const double w = q[0], qx = q[1], qy = q[2], qz = q[3];
-  const double s = w * w + qx * qx + qy * qy + qz * qz;
+  squared_norm = w * w + qx * qx + qy * qy + qz * qz;
+  // R(q) / |q|^2 is the rotation of q / |q| (what Ceres' QuaternionRotatePoint applies).
   Eigen::Matrix3d R_unnormalised;
   R_unnormalised << w * w + qx * qx - qy * qy - qz * qz, 2 * (qx * qy - w * qz),
       2 * (qx * qz + w * qy), 2 * (qx * qy + w * qz), w * w - qx * qx + qy * qy - qz * qz,
       2 * (qy * qz - w * qx), 2 * (qx * qz - w * qy), 2 * (qy * qz + w * qx),
       w * w - qx * qx - qy * qy + qz * qz;
-  const Eigen::Matrix3d R = R_unnormalised / s;
+  R = R_unnormalised / squared_norm;
+  dR[0] << w, -qz, qy, qz, w, -qx, -qy, qx, w;
+  dR[1] << qx, qy, qz, qy, -qx, -w, qz, w, -qx;
+  dR[2] << -qy, qx, w, qx, qy, qz, -w, qz, -qy;
+  dR[3] << -qz, -w, qx, w, -qz, qy, qx, qy, qz;
+}
+
+double RadialResidual(const Eigen::Vector3d& p_W, const double* shape, const double* t,
+                      const double* q, double* d_shape, double* d_t, double* d_q) {
+  return RadialResidual(p_W, shape, t, RadialRotation(q), d_shape, d_t, d_q);
+}
+
+double RadialResidual(const Eigen::Vector3d& p_W, const double* shape, const double* t,
+                      const RadialRotation& rotation, double* d_shape, double* d_t, double* d_q) {
+  const Eigen::Matrix3d& R = rotation.R;
   const Eigen::Vector3d d = p_W - Eigen::Vector3d(t[0], t[1], t[2]);
   const Eigen::Vector3d u = R.transpose() * d;  // p_S
 
@@ -398,17 +414,12 @@ double RadialResidual(const Eigen::Vector3d& p_W, const double* shape, const dou
   }
   if (d_q != nullptr) {
     // r depends on q through u = (R(q) / s)^T d: dr/dq_k = d^T (dR/dq_k / s - 2 q_k R / s^2) dr/du.
-    const Eigen::Vector3d v = dr_du;
-    Eigen::Matrix3d dR_dw, dR_dx, dR_dy, dR_dz;
-    dR_dw << w, -qz, qy, qz, w, -qx, -qy, qx, w;
-    dR_dx << qx, qy, qz, qy, -qx, -w, qz, w, -qx;
-    dR_dy << -qy, qx, w, qx, qy, qz, -w, qz, -qy;
-    dR_dz << -qz, -w, qx, w, -qz, qy, qx, qy, qz;
+    const Eigen::Vector3d& v = dr_du;
+    const double s = rotation.squared_norm;
     const double radial = d.dot(R * v) / s;  // d^T R(q) v / s^2
-    d_q[0] = 2.0 * d.dot(dR_dw * v) / s - 2.0 * w * radial;
-    d_q[1] = 2.0 * d.dot(dR_dx * v) / s - 2.0 * qx * radial;
-    d_q[2] = 2.0 * d.dot(dR_dy * v) / s - 2.0 * qy * radial;
-    d_q[3] = 2.0 * d.dot(dR_dz * v) / s - 2.0 * qz * radial;
+    for (int k = 0; k < 4; ++k) {
+      d_q[k] = 2.0 * d.dot(rotation.dR[k] * v) / s - 2.0 * rotation.q[k] * radial;
+    }
   }
   return r;
 }
