@@ -5,9 +5,8 @@
 #include <cstddef>
 #include <utility>
 
-#include "core/geometry/kd_tree.h"
-
 #include "core/common/check.h"
+#include "core/geometry/radius_grid.h"
 
 namespace nbv::completion {
 std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3d>& points,
@@ -30,7 +29,7 @@ std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3
   std::vector<std::vector<int>> clusters;
   if (finite.empty()) return clusters;
 
-  const KdTree tree(finite);  // links are d < tolerance, strictly
+  const RadiusGrid grid(finite, config.tolerance_m);  // links are d < tolerance, strictly
 
   std::vector<char> visited(finite.size(), 0);
   std::vector<size_t> frontier;
@@ -42,7 +41,7 @@ std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3
     frontier.assign(1, seed);
     // `frontier` doubles as the member list: entries before `head` are expanded.
     for (size_t head = 0; head < frontier.size(); ++head) {
-      tree.RadiusSearch(finite[frontier[head]], config.tolerance_m, &neighbours);
+      grid.Neighbours(frontier[head], &neighbours);
       for (const size_t index : neighbours) {
         if (visited[index]) continue;
         visited[index] = 1;

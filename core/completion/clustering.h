@@ -27,8 +27,8 @@ struct ClusteringConfig {
   }
 };
 
-// The connected components of the graph linking points closer than config.tolerance_m (kd-tree
-// radius search, breadth-first), as indices into `points`. Points with a non-finite coordinate
+// The connected components of the graph linking points closer than config.tolerance_m (RadiusGrid
+// neighbourhoods, breadth-first), as indices into `points`. Points with a non-finite coordinate
 // belong to no cluster. Components with fewer than min_points or more than max_points points are
 // dropped. Each cluster's indices are sorted ascending and the clusters are ordered by their
 // smallest index, so the result depends only on the input, not on the search's visiting order.

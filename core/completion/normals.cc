@@ -5,9 +5,9 @@
 #include <utility>
 
 #include <Eigen/Eigenvalues>
-#include "core/geometry/kd_tree.h"
 
 #include "core/common/check.h"
+#include "core/geometry/radius_grid.h"
 
 namespace nbv::completion {
 namespace {
@@ -39,24 +39,36 @@ std::vector<Eigen::Vector3d> EstimateNormals(const std::vector<Eigen::Vector3d>&
   centroid /= static_cast<double>(finite.size());
   const bool toward_viewpoint = viewpoint_W.has_value() && viewpoint_W->allFinite();
 
-  const KdTree tree(finite);
+  const RadiusGrid grid(finite, radius_m);
   std::vector<size_t> neighbours;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
   for (size_t i = 0; i < finite.size(); ++i) {
     const Eigen::Vector3d& p = finite[i];
-    tree.RadiusSearch(p, radius_m, &neighbours);
+    grid.Neighbours(i, &neighbours);
     if (neighbours.size() < 3) continue;
     // Covariance about the neighbourhood mean, with coordinates relative to p so that clusters
     // far from the origin keep their precision.
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();
+    // Scalar sums of the six distinct products: Eigen's d * d^T here compiles to partial stores
+    // and wide reloads that stall, at twice the cost of the whole loop below.
+    double sx = 0.0, sy = 0.0, sz = 0.0;
+    double sxx = 0.0, sxy = 0.0, sxz = 0.0, syy = 0.0, syz = 0.0, szz = 0.0;
     for (const size_t neighbour : neighbours) {
-      const Eigen::Vector3d d = finite[neighbour] - p;
-      sum += d;
-      sum_outer += d * d.transpose();
+      const Eigen::Vector3d& q = finite[neighbour];
+      const double dx = q.x() - p.x(), dy = q.y() - p.y(), dz = q.z() - p.z();
+      sx += dx;
+      sy += dy;
+      sz += dz;
+      sxx += dx * dx;
+      sxy += dx * dy;
+      sxz += dx * dz;
+      syy += dy * dy;
+      syz += dy * dz;
+      szz += dz * dz;
     }
     const double n = static_cast<double>(neighbours.size());
-    const Eigen::Vector3d mean = sum / n;
+    const Eigen::Vector3d mean = Eigen::Vector3d(sx, sy, sz) / n;
+    Eigen::Matrix3d sum_outer;
+    sum_outer << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
     const Eigen::Matrix3d covariance = sum_outer / n - mean * mean.transpose();
     solver.compute(covariance);
     if (solver.info() != Eigen::Success) continue;

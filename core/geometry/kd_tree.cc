@@ -4,8 +4,6 @@
 
 #include <utility>
 
-#include "core/common/check.h"
-
 namespace nbv {
 namespace {
 
@@ -53,19 +51,6 @@ bool KdTree::Nearest(const Eigen::Vector3d& query, size_t* index, double* square
   *index = found;
   *squared_distance = distance_sq;
   return true;
-}
-
-void KdTree::RadiusSearch(const Eigen::Vector3d& query, double radius,
-                          std::vector<size_t>* indices) const {
-  NBV_CHECK(radius >= 0.0);
-  indices->clear();
-  if (impl_->points.empty()) return;
-  // nanoflann's L2 adaptor works with squared distances and keeps d^2 < radius^2 (strict).
-  std::vector<std::pair<size_t, double>> matches;
-  const nanoflann::SearchParams unsorted(/*checks_IGNORED_=*/32, /*eps_=*/0.0f, /*sorted_=*/false);
-  impl_->tree.radiusSearch(query.data(), radius * radius, matches, unsorted);
-  indices->reserve(matches.size());
-  for (const auto& m : matches) indices->push_back(m.first);
 }
 
 }  // namespace nbv

@@ -8,8 +8,9 @@
 
 namespace nbv {
 
-// Exact nearest-neighbour and radius queries over a fixed set of 3-D points (a nanoflann kd-tree,
-// kept out of this header). Every module's neighbour search goes through here.
+// Exact nearest-neighbour queries over a fixed set of 3-D points (a nanoflann kd-tree, kept out of
+// this header). Every module's nearest-neighbour search goes through here; fixed-radius
+// neighbourhoods within one set (clustering, normals) use RadiusGrid.
 class KdTree {
  public:
   // Copies the points; the caller drops non-finite ones first.
@@ -23,9 +24,6 @@ class KdTree {
 
   // The nearest point's index and squared distance; false (outputs untouched) when empty.
   bool Nearest(const Eigen::Vector3d& query, size_t* index, double* squared_distance) const;
-  // Indices of the points with squared distance < radius^2 (strict), in no particular order.
-  void RadiusSearch(const Eigen::Vector3d& query, double radius,
-                    std::vector<size_t>* indices) const;
 
  private:
   struct Impl;

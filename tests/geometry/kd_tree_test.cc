@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-
 #include "core/common/rng.h"
 
 namespace nbv {
@@ -32,24 +30,12 @@ TEST(KdTreeTest, NearestAgreesWithBruteForce) {
   }
 }
 
-TEST(KdTreeTest, RadiusSearchIsStrictAndComplete) {
-  const std::vector<Eigen::Vector3d> points = {{0, 0, 0}, {0.5, 0, 0}, {1, 0, 0}, {0, 0.2, 0}};
-  const KdTree tree(points);
-  std::vector<size_t> found;
-  tree.RadiusSearch(Eigen::Vector3d::Zero(), 0.5, &found);
-  std::sort(found.begin(), found.end());
-  EXPECT_EQ(found, (std::vector<size_t>{0, 3})) << "the point at exactly 0.5 is outside (strict)";
-}
-
 TEST(KdTreeTest, EmptyTreeFindsNothing) {
   const KdTree tree({});
   size_t index = 7;
   double distance_sq = -1.0;
   EXPECT_FALSE(tree.Nearest(Eigen::Vector3d::Zero(), &index, &distance_sq));
   EXPECT_EQ(index, 7u);
-  std::vector<size_t> found = {1};
-  tree.RadiusSearch(Eigen::Vector3d::Zero(), 1.0, &found);
-  EXPECT_TRUE(found.empty());
 }
 
 }  // namespace

@@ -1,0 +1,116 @@
+#include "core/geometry/radius_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "core/common/check.h"
+
+namespace nbv {
+namespace {
+
+// Cell coordinates are clamped to 21 bits per axis and packed x | y | z with z lowest, so that the
+// three cells of a column (x, y, z - 1 .. z + 1) are consecutive keys. Clamping keeps neighbouring
+// cells neighbouring (it is monotone and never increases a coordinate difference), so only the
+// speed, never the result, suffers for points more than 2^20 cells from the origin.
+constexpr int64_t kBits = 21;
+constexpr int64_t kOffset = int64_t{1} << (kBits - 1);
+constexpr int64_t kMax = (int64_t{1} << kBits) - 1;
+
+int64_t CellCoordinate(double value, double inverse_cell) {
+  const double c = std::floor(value * inverse_cell) + static_cast<double>(kOffset);
+  // Clamp in double before converting, so that huge values never overflow. The interior 1..kMax-1
+  // leaves room for the -1 / +1 neighbour coordinates.
+  return static_cast<int64_t>(std::clamp(c, 1.0, static_cast<double>(kMax - 1)));
+}
+
+uint64_t Key(int64_t x, int64_t y, int64_t z) {
+  return (static_cast<uint64_t>(x) << (2 * kBits)) | (static_cast<uint64_t>(y) << kBits) |
+         static_cast<uint64_t>(z);
+}
+
+}  // namespace
+
+RadiusGrid::RadiusGrid(const std::vector<Eigen::Vector3d>& points, double radius)
+    : radius_(radius), squared_radius_(radius * radius) {
+  NBV_CHECK_MSG(radius > 0.0 && std::isfinite(radius), "RadiusGrid radius must be finite and > 0");
+  NBV_CHECK_MSG(points.size() < std::numeric_limits<uint32_t>::max(), "too many points");
+  const double inverse_cell = 1.0 / radius;
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d& p = points[i];
+    NBV_CHECK_MSG(p.allFinite(), "RadiusGrid points must be finite");
+    keyed[i] = {Key(CellCoordinate(p.x(), inverse_cell), CellCoordinate(p.y(), inverse_cell),
+                    CellCoordinate(p.z(), inverse_cell)),
+                static_cast<uint32_t>(i)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+
+  const size_t n = keyed.size();
+  sorted_points_.resize(n);
+  index_of_.resize(n);
+  position_of_.resize(n);
+  cell_at_.resize(n);
+  std::vector<uint64_t> cell_keys;
+  std::vector<uint32_t> cell_begin;
+  for (size_t k = 0; k < n; ++k) {
+    if (k == 0 || keyed[k].first != keyed[k - 1].first) {
+      cell_keys.push_back(keyed[k].first);
+      cell_begin.push_back(static_cast<uint32_t>(k));
+    }
+    const uint32_t i = keyed[k].second;
+    sorted_points_[k] = points[i];
+    index_of_[k] = i;
+    position_of_[i] = static_cast<uint32_t>(k);
+    cell_at_[k] = static_cast<uint32_t>(cell_keys.size() - 1);
+  }
+  cell_begin.push_back(static_cast<uint32_t>(n));
+
+  // Runs: for each of the 3 x 3 columns around a cell, the sorted positions of the cells
+  // (x + dx, y + dy, z - 1 .. z + 1), which are consecutive in key order.
+  runs_.resize(cell_keys.size());
+  const uint64_t z_mask = (uint64_t{1} << kBits) - 1;
+  const uint64_t y_mask = z_mask << kBits;
+  for (size_t c = 0; c < cell_keys.size(); ++c) {
+    const uint64_t key = cell_keys[c];
+    const int64_t x = static_cast<int64_t>(key >> (2 * kBits));
+    const int64_t y = static_cast<int64_t>((key & y_mask) >> kBits);
+    const int64_t z = static_cast<int64_t>(key & z_mask);
+    int run = 0;
+    for (int64_t dx = -1; dx <= 1; ++dx) {
+      for (int64_t dy = -1; dy <= 1; ++dy, ++run) {
+        const uint64_t first = Key(x + dx, y + dy, z - 1);
+        const uint64_t last = Key(x + dx, y + dy, z + 1);
+        const auto lo = std::lower_bound(cell_keys.begin(), cell_keys.end(), first);
+        const auto hi = std::upper_bound(lo, cell_keys.end(), last);
+        runs_[c][2 * run] = cell_begin[lo - cell_keys.begin()];
+        runs_[c][2 * run + 1] = cell_begin[hi - cell_keys.begin()];
+      }
+    }
+  }
+}
+
+void RadiusGrid::Neighbours(size_t i, std::vector<size_t>* indices) const {
+  NBV_CHECK(i < size());
+  indices->clear();
+  const uint32_t k = position_of_[i];
+  const Eigen::Vector3d& p = sorted_points_[k];
+  const std::array<uint32_t, 18>& runs = runs_[cell_at_[k]];
+  size_t candidates = 0;
+  for (int run = 0; run < 9; ++run) candidates += runs[2 * run + 1] - runs[2 * run];
+  // Branch-free: every candidate is written and the count advances only for hits (about a third
+  // of the candidates on a surface, which a branch would mispredict).
+  indices->resize(candidates);
+  size_t* out = indices->data();
+  size_t count = 0;
+  for (int run = 0; run < 9; ++run) {
+    for (uint32_t j = runs[2 * run]; j < runs[2 * run + 1]; ++j) {
+      out[count] = index_of_[j];
+      count += (sorted_points_[j] - p).squaredNorm() < squared_radius_ ? 1 : 0;
+    }
+  }
+  indices->resize(count);
+}
+
+}  // namespace nbv

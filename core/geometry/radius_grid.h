@@ -1,0 +1,42 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace nbv {
+
+// Fixed-radius neighbours among a fixed set of 3-D points: for each point, the points of the set
+// closer than the radius. A grid of cubic cells with the radius as edge, points stored in cell
+// order, so that a query scans nine contiguous runs of points (the 3 x 3 columns of cells around
+// it, three cells each). For the many self-queries of clustering and normal estimation this is
+// several times faster than KdTree::RadiusSearch with the same results (as sets).
+class RadiusGrid {
+ public:
+  // Copies the points; the caller drops non-finite ones first (checked). radius > 0 and finite.
+  RadiusGrid(const std::vector<Eigen::Vector3d>& points, double radius);
+
+  size_t size() const { return index_of_.size(); }
+  double radius() const { return radius_; }
+
+  // Indices of the points q with ||q - points[i]||^2 < radius^2 (strict), i itself included.
+  // The order is deterministic (by cell, then by index) but otherwise unspecified.
+  void Neighbours(size_t i, std::vector<size_t>* indices) const;
+
+ private:
+  double radius_ = 0.0;
+  double squared_radius_ = 0.0;
+  // The points in cell order, and each one's index in the constructor's vector.
+  std::vector<Eigen::Vector3d> sorted_points_;
+  std::vector<size_t> index_of_;
+  // Position in the sorted order of each original point, and the cell at each position.
+  std::vector<uint32_t> position_of_;
+  std::vector<uint32_t> cell_at_;
+  // Per cell: nine [begin, end) runs of sorted positions, one per neighbouring column.
+  std::vector<std::array<uint32_t, 18>> runs_;
+};
+
+}  // namespace nbv

@@ -1,0 +1,88 @@
+#include "core/geometry/radius_grid.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "core/common/rng.h"
+
+namespace nbv {
+namespace {
+
+std::vector<size_t> Sorted(std::vector<size_t> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+std::vector<size_t> BruteForce(const std::vector<Eigen::Vector3d>& points, size_t i, double r) {
+  std::vector<size_t> found;
+  for (size_t j = 0; j < points.size(); ++j) {
+    if ((points[j] - points[i]).squaredNorm() < r * r) found.push_back(j);
+  }
+  return found;
+}
+
+TEST(RadiusGridTest, NeighboursAgreeWithBruteForceOnAClusteredCloud) {
+  // Points on a few small spheres and in a sparse haze, at a radius comparable to their spacing,
+  // with negative coordinates so that cells on both sides of the origin are used.
+  Rng rng(3);
+  std::vector<Eigen::Vector3d> points;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d centre(rng.Uniform(-0.3, 0.3), rng.Uniform(-0.3, 0.3),
+                                 rng.Uniform(-0.3, 0.3));
+    for (int i = 0; i < 300; ++i) {
+      Eigen::Vector3d d(rng.Normal(), rng.Normal(), rng.Normal());
+      points.push_back(centre + 0.04 * d.normalized());
+    }
+  }
+  for (int i = 0; i < 200; ++i) {
+    points.emplace_back(rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5));
+  }
+  const double radius = 0.015;
+  const RadiusGrid grid(points, radius);
+  ASSERT_EQ(grid.size(), points.size());
+  std::vector<size_t> found;
+  for (size_t i = 0; i < points.size(); ++i) {
+    grid.Neighbours(i, &found);
+    ASSERT_EQ(Sorted(found), BruteForce(points, i, radius)) << "point " << i;
+  }
+}
+
+TEST(RadiusGridTest, RadiusIsStrictAndIncludesTheQueryPoint) {
+  const std::vector<Eigen::Vector3d> points = {{0, 0, 0}, {0.5, 0, 0}, {1, 0, 0}, {0, 0.2, 0}};
+  const RadiusGrid grid(points, 0.5);
+  std::vector<size_t> found;
+  grid.Neighbours(0, &found);
+  EXPECT_EQ(Sorted(found), (std::vector<size_t>{0, 3})) << "the point at exactly 0.5 is outside";
+  grid.Neighbours(1, &found);
+  EXPECT_EQ(Sorted(found), (std::vector<size_t>{1})) << "0.5 to both sides: only itself";
+}
+
+TEST(RadiusGridTest, DuplicatePointsAreAllNeighbours) {
+  const std::vector<Eigen::Vector3d> points(5, Eigen::Vector3d(0.1, -0.2, 0.3));
+  const RadiusGrid grid(points, 0.01);
+  std::vector<size_t> found;
+  grid.Neighbours(2, &found);
+  EXPECT_EQ(Sorted(found), (std::vector<size_t>{0, 1, 2, 3, 4}));
+}
+
+TEST(RadiusGridTest, FarCoordinatesStayCorrect) {
+  // Cell coordinates beyond 2^20 cells are clamped into the grid's range; neighbours must still
+  // be exactly the points within the radius.
+  const std::vector<Eigen::Vector3d> points = {{1e9, 0, 0},   {1e9 + 0.005, 0, 0}, {1e12, 0, 0},
+                                               {-1e15, 3, 0}, {-1e15, 3.004, 0},   {0, 0, 0}};
+  const RadiusGrid grid(points, 0.01);
+  std::vector<size_t> found;
+  for (size_t i = 0; i < points.size(); ++i) {
+    grid.Neighbours(i, &found);
+    EXPECT_EQ(Sorted(found), BruteForce(points, i, 0.01)) << "point " << i;
+  }
+}
+
+TEST(RadiusGridTest, EmptySetIsEmpty) {
+  const RadiusGrid grid({}, 0.01);
+  EXPECT_EQ(grid.size(), 0u);
+}
+
+}  // namespace
+}  // namespace nbv
