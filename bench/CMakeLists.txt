@@ -5,3 +5,4 @@ nbv_add_benchmark(nbv_bench_map_collision SOURCES map_collision_bench.cc DEPS nb
 nbv_add_benchmark(nbv_bench_collision SOURCES collision_bench.cc DEPS nbv_sim)
 nbv_add_benchmark(nbv_bench_plan SOURCES plan_bench.cc DEPS nbv_harness)
 nbv_add_benchmark(nbv_bench_gains SOURCES gains_bench.cc DEPS nbv_planning)
+nbv_add_benchmark(nbv_bench_completion SOURCES completion_bench.cc DEPS nbv_completion)
