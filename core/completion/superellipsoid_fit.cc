@@ -1,6 +1,7 @@
 #include "core/completion/superellipsoid_fit.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -45,25 +46,13 @@ class RadialCost : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    const double* shape = parameters[0];
-    const double* t = parameters[1];
-    const double* q = parameters[2];
-    double d_shape[kShapeSize];
-    double d_t[3];
-    double d_q[4];
     const bool want = jacobians != nullptr;
-    const internal::RadialRotation rotation(q);
-    for (size_t i = 0; i < points_W_.size(); ++i) {
-      residuals[i] =
-          internal::RadialResidual(points_W_[i], shape, t, rotation, want ? d_shape : nullptr,
-                                   want ? d_t : nullptr, want ? d_q : nullptr);
-      if (!std::isfinite(residuals[i])) return false;
-      if (!want) continue;
-      if (jacobians[0] != nullptr) std::copy(d_shape, d_shape + kShapeSize, jacobians[0] + i * 5);
-      if (jacobians[1] != nullptr) std::copy(d_t, d_t + 3, jacobians[1] + i * 3);
-      if (jacobians[2] != nullptr) std::copy(d_q, d_q + 4, jacobians[2] + i * 4);
-    }
-    return true;
+    internal::RadialResiduals(points_W_, parameters[0], parameters[1], parameters[2], residuals,
+                              want ? jacobians[0] : nullptr, want ? jacobians[1] : nullptr,
+                              want ? jacobians[2] : nullptr);
+    // Ceres' Jacobian blocks are row-major: row i is point i, as RadialResiduals writes them.
+    const Eigen::Index n = static_cast<Eigen::Index>(points_W_.size());
+    return Eigen::Map<const Eigen::ArrayXd>(residuals, n).allFinite();
   }
 
  private:
@@ -338,89 +327,127 @@ Eigen::Vector3d EstimateCenter(const std::vector<Eigen::Vector3d>& points,
 
 namespace internal {
 
-RadialRotation::RadialRotation(const double* q_in) {
-  std::copy(q_in, q_in + 4, q);
-  const double w = q[0], qx = q[1], qy = q[2], qz = q[3];
-  squared_norm = w * w + qx * qx + qy * qy + qz * qz;
+namespace {
+
+// RadialResiduals works through the points in chunks of at most kChunk, in stack-allocated Eigen
+// arrays: whole-array arithmetic that Eigen vectorises (log and exp included) without a heap
+// allocation per evaluation.
+constexpr int kChunk = 64;
+using ChunkArray = Eigen::Array<double, Eigen::Dynamic, 1, Eigen::ColMajor, kChunk, 1>;
+using ChunkPoints = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, kChunk>;
+
+// The residuals (and gradients) of points [first, first + m) (m <= kChunk), written at the rows
+// of the full outputs.
+void RadialResidualChunk(const std::vector<Eigen::Vector3d>& points_W, Eigen::Index first,
+                         Eigen::Index m, const double* shape, const double* t, const double* q,
+                         const Eigen::Matrix3d& R, double s, double* residuals, double* d_shape,
+                         double* d_t, double* d_q) {
+  // Column i is point first + i: d = p_W - t, u = p_S = R^T d.
+  const Eigen::Map<const Eigen::Matrix3Xd> P(points_W[first].data(), 3, m);
+  const ChunkPoints D = P.colwise() - Eigen::Vector3d(t[0], t[1], t[2]);
+  const ChunkPoints U = R.transpose() * D;
+
+  const double a = shape[kA], b = shape[kB], c = shape[kC], e1 = shape[kE1], e2 = shape[kE2];
+  const ChunkArray x = U.row(0).array().transpose() / a;
+  const ChunkArray y = U.row(1).array().transpose() / b;
+  const ChunkArray z = U.row(2).array().transpose() / c;
+  const ChunkArray sx = x.square() + kPowEpsilon;
+  const ChunkArray sy = y.square() + kPowEpsilon;
+  const ChunkArray sz = z.square() + kPowEpsilon;
+  // Powers as exp(k log u): the logarithms are needed for the exponent derivatives anyway.
+  const ChunkArray log_sx = sx.log(), log_sy = sy.log(), log_sz = sz.log();
+  const ChunkArray X = (log_sx / e2).exp();
+  const ChunkArray Y = (log_sy / e2).exp();
+  const ChunkArray Z = (log_sz / e1).exp();
+  const ChunkArray xy = X + Y;
+  const ChunkArray log_xy = xy.log();
+  const double k = e2 / e1;
+  const ChunkArray Pw = (k * log_xy).exp();
+  const ChunkArray f = Pw + Z;
+  const ChunkArray log_f = f.log();
+  const ChunkArray g = (-0.5 * e1 * log_f).exp();
+  const ChunkArray norm = (U.colwise().squaredNorm().array().transpose() + kNormEpsilon).sqrt();
+  Eigen::Map<Eigen::ArrayXd>(residuals + first, m) = norm * (1.0 - g);
+  if (d_shape == nullptr && d_t == nullptr && d_q == nullptr) return;
+
+  const ChunkArray dr_df = norm * (0.5 * e1) * g / f;
+  const ChunkArray dP_dxy = k * Pw / xy;
+  const ChunkArray dX_dx = (2.0 / e2) * x * X / sx;
+  const ChunkArray dY_dy = (2.0 / e2) * y * Y / sy;
+  const ChunkArray dZ_dz = (2.0 / e1) * z * Z / sz;
+  // dr/du: through ||u|| and through F.
+  const ChunkArray radial_part = (1.0 - g) / norm;
+  ChunkPoints dr_du(3, m);
+  dr_du.row(0) = (radial_part * U.row(0).array().transpose() + dr_df * dP_dxy * dX_dx / a)
+                     .matrix()
+                     .transpose();
+  dr_du.row(1) = (radial_part * U.row(1).array().transpose() + dr_df * dP_dxy * dY_dy / b)
+                     .matrix()
+                     .transpose();
+  dr_du.row(2) =
+      (radial_part * U.row(2).array().transpose() + dr_df * dZ_dz / c).matrix().transpose();
+  if (d_shape != nullptr) {
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, kShapeSize, Eigen::RowMajor>> J(
+        d_shape + first * kShapeSize, m, kShapeSize);
+    J.col(kA) = (dr_df * dP_dxy * dX_dx * (-x / a)).matrix();
+    J.col(kB) = (dr_df * dP_dxy * dY_dy * (-y / b)).matrix();
+    J.col(kC) = (dr_df * dZ_dz * (-z / c)).matrix();
+    const ChunkArray dP_de1 = Pw * log_xy * (-e2 / (e1 * e1));
+    const ChunkArray dZ_de1 = Z * log_sz * (-1.0 / (e1 * e1));
+    const ChunkArray dg_de1 = g * log_f * -0.5;  // through the exponent -e1/2 only
+    J.col(kE1) = (dr_df * (dP_de1 + dZ_de1) - norm * dg_de1).matrix();
+    const ChunkArray dX_de2 = X * log_sx * (-1.0 / (e2 * e2));
+    const ChunkArray dY_de2 = Y * log_sy * (-1.0 / (e2 * e2));
+    J.col(kE2) = (dr_df * (Pw * log_xy / e1 + dP_dxy * (dX_de2 + dY_de2))).matrix();
+  }
+  if (d_t != nullptr) Eigen::Map<Eigen::Matrix3Xd>(d_t + first * 3, 3, m) = -(R * dr_du);
+  if (d_q != nullptr) {
+    // r depends on q through u = (R(q) / s)^T d: dr/dq_k = d^T (dR/dq_k / s - 2 q_k R / s^2) dr/du,
+    // with dR/dq_k the derivative of the unnormalised R (the matrices below are half of it).
+    const double w = q[0], qx = q[1], qy = q[2], qz = q[3];
+    std::array<Eigen::Matrix3d, 4> dR;
+    dR[0] << w, -qz, qy, qz, w, -qx, -qy, qx, w;
+    dR[1] << qx, qy, qz, qy, -qx, -w, qz, w, -qx;
+    dR[2] << -qy, qx, w, qx, qy, qz, -w, qz, -qy;
+    dR[3] << -qz, -w, qx, w, -qz, qy, qx, qy, qz;
+    const ChunkPoints R_v = R * dr_du;
+    const ChunkArray radial = (D.array() * R_v.array()).colwise().sum().transpose() / s;
+    Eigen::Map<Eigen::Matrix<double, 4, Eigen::Dynamic>> J(d_q + first * 4, 4, m);
+    for (int j = 0; j < 4; ++j) {
+      const ChunkPoints dR_v = dR[j] * dr_du;
+      J.row(j) =
+          ((2.0 / s) * (D.array() * dR_v.array()).colwise().sum().transpose() - 2.0 * q[j] * radial)
+              .matrix()
+              .transpose();
+    }
+  }
+}
+
+}  // namespace
+
+void RadialResiduals(const std::vector<Eigen::Vector3d>& points_W, const double* shape,
+                     const double* t, const double* q, double* residuals, double* d_shape,
+                     double* d_t, double* d_q) {
   // R(q) / |q|^2 is the rotation of q / |q| (what Ceres' QuaternionRotatePoint applies).
+  const double w = q[0], qx = q[1], qy = q[2], qz = q[3];
+  const double s = w * w + qx * qx + qy * qy + qz * qz;
   Eigen::Matrix3d R_unnormalised;
   R_unnormalised << w * w + qx * qx - qy * qy - qz * qz, 2 * (qx * qy - w * qz),
       2 * (qx * qz + w * qy), 2 * (qx * qy + w * qz), w * w - qx * qx + qy * qy - qz * qz,
       2 * (qy * qz - w * qx), 2 * (qx * qz - w * qy), 2 * (qy * qz + w * qx),
       w * w - qx * qx - qy * qy + qz * qz;
-  R = R_unnormalised / squared_norm;
-  dR[0] << w, -qz, qy, qz, w, -qx, -qy, qx, w;
-  dR[1] << qx, qy, qz, qy, -qx, -w, qz, w, -qx;
-  dR[2] << -qy, qx, w, qx, qy, qz, -w, qz, -qy;
-  dR[3] << -qz, -w, qx, w, -qz, qy, qx, qy, qz;
+  const Eigen::Matrix3d R = R_unnormalised / s;
+  const Eigen::Index n = static_cast<Eigen::Index>(points_W.size());
+  for (Eigen::Index first = 0; first < n; first += kChunk) {
+    RadialResidualChunk(points_W, first, std::min<Eigen::Index>(kChunk, n - first), shape, t, q, R,
+                        s, residuals, d_shape, d_t, d_q);
+  }
 }
 
 double RadialResidual(const Eigen::Vector3d& p_W, const double* shape, const double* t,
                       const double* q, double* d_shape, double* d_t, double* d_q) {
-  return RadialResidual(p_W, shape, t, RadialRotation(q), d_shape, d_t, d_q);
-}
-
-double RadialResidual(const Eigen::Vector3d& p_W, const double* shape, const double* t,
-                      const RadialRotation& rotation, double* d_shape, double* d_t, double* d_q) {
-  const Eigen::Matrix3d& R = rotation.R;
-  const Eigen::Vector3d d = p_W - Eigen::Vector3d(t[0], t[1], t[2]);
-  const Eigen::Vector3d u = R.transpose() * d;  // p_S
-
-  const double a = shape[kA], b = shape[kB], c = shape[kC], e1 = shape[kE1], e2 = shape[kE2];
-  const double x = u.x() / a, y = u.y() / b, z = u.z() / c;
-  const double sx = x * x + kPowEpsilon, sy = y * y + kPowEpsilon, sz = z * z + kPowEpsilon;
-  // Powers as exp(k log u): the logarithms are needed for the exponent derivatives anyway.
-  const double log_sx = std::log(sx), log_sy = std::log(sy), log_sz = std::log(sz);
-  const double X = std::exp(log_sx / e2);
-  const double Y = std::exp(log_sy / e2);
-  const double Z = std::exp(log_sz / e1);
-  const double xy = X + Y;
-  const double log_xy = std::log(xy);
-  const double k = e2 / e1;
-  const double P = std::exp(k * log_xy);
-  const double f = P + Z;
-  const double log_f = std::log(f);
-  const double g = std::exp(-0.5 * e1 * log_f);
-  const double n = std::sqrt(u.squaredNorm() + kNormEpsilon);
-  const double r = n * (1.0 - g);
-  if (d_shape == nullptr && d_t == nullptr && d_q == nullptr) return r;
-
-  const double dr_df = n * 0.5 * e1 * g / f;
-  const double dP_dxy = k * P / xy;
-  const double dX_dx = 2.0 * x / e2 * X / sx;
-  const double dY_dy = 2.0 * y / e2 * Y / sy;
-  const double dZ_dz = 2.0 * z / e1 * Z / sz;
-  // dr/du: through ||u|| and through F.
-  const Eigen::Vector3d dr_du =
-      (1.0 - g) / n * u +
-      dr_df * Eigen::Vector3d(dP_dxy * dX_dx / a, dP_dxy * dY_dy / b, dZ_dz / c);
-  if (d_shape != nullptr) {
-    d_shape[kA] = dr_df * dP_dxy * dX_dx * (-x / a);
-    d_shape[kB] = dr_df * dP_dxy * dY_dy * (-y / b);
-    d_shape[kC] = dr_df * dZ_dz * (-z / c);
-    const double dP_de1 = P * log_xy * (-e2 / (e1 * e1));
-    const double dZ_de1 = Z * log_sz * (-1.0 / (e1 * e1));
-    const double dg_de1 = g * log_f * -0.5;  // through the exponent -e1/2 only
-    d_shape[kE1] = dr_df * (dP_de1 + dZ_de1) - n * dg_de1;
-    const double dX_de2 = X * log_sx * (-1.0 / (e2 * e2));
-    const double dY_de2 = Y * log_sy * (-1.0 / (e2 * e2));
-    d_shape[kE2] = dr_df * (P * log_xy / e1 + dP_dxy * (dX_de2 + dY_de2));
-  }
-  if (d_t != nullptr) {
-    const Eigen::Vector3d dr_dt = -(R * dr_du);
-    d_t[0] = dr_dt.x();
-    d_t[1] = dr_dt.y();
-    d_t[2] = dr_dt.z();
-  }
-  if (d_q != nullptr) {
-    // r depends on q through u = (R(q) / s)^T d: dr/dq_k = d^T (dR/dq_k / s - 2 q_k R / s^2) dr/du.
-    const Eigen::Vector3d& v = dr_du;
-    const double s = rotation.squared_norm;
-    const double radial = d.dot(R * v) / s;  // d^T R(q) v / s^2
-    for (int k = 0; k < 4; ++k) {
-      d_q[k] = 2.0 * d.dot(rotation.dR[k] * v) / s - 2.0 * rotation.q[k] * radial;
-    }
-  }
+  double r = 0.0;
+  RadialResiduals({p_W}, shape, t, q, &r, d_shape, d_t, d_q);
   return r;
 }
 
