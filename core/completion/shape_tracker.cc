@@ -68,6 +68,13 @@ ShapeTracker::ShapeTracker(const ShapeCompletionConfig& config) : config_(config
 
 ShapeTracker::UpdateSummary ShapeTracker::Update(const PointCloud& surface_W,
                                                  double plan_length_s) {
+  UpdateSummary summary = UpdateActive(surface_W, plan_length_s);
+  RefitInactive(&summary);
+  return summary;
+}
+
+ShapeTracker::UpdateSummary ShapeTracker::UpdateActive(const PointCloud& surface_W,
+                                                       double plan_length_s) {
   NBV_CHECK_MSG(std::isfinite(plan_length_s), "plan length must be finite");
   NBV_CHECK_MSG(!updated_ || plan_length_s >= last_plan_length_s_,
                 "plan length must not decrease between updates");
@@ -151,41 +158,51 @@ ShapeTracker::UpdateSummary ShapeTracker::Update(const PointCloud& surface_W,
   std::sort(next.begin(), next.end(),
             [](const TrackedShape& x, const TrackedShape& y) { return x.id < y.id; });
 
-  // 4. Fits and 5. missing surfaces.
+  // 4. Fits of the active set and 5. missing surfaces.
   for (TrackedShape& shape : next) {
-    const bool due =
-        shape.active || shape.fits == 0 ||
-        plan_length_s - shape.last_fit_plan_length_s >= config_.inactive_refit_interval_s;
-    if (due) {
-      const std::vector<Eigen::Vector3d> normals =
-          EstimateNormals(shape.points_W, config_.normal_radius_m);
-      shape.center_estimate_W = EstimateCenter(shape.points_W, normals, config_.center_lambda);
-      const bool warm = shape.has_fit;
-      const std::vector<Eigen::Vector3d> fit_points =
-          StridedSubset(shape.points_W, config_.max_fit_points);
-      const FitResult fit = FitSuperellipsoid(fit_points, shape.center_estimate_W, config_.fit,
-                                              warm ? &shape.shape : nullptr);
-      shape.has_fit = IsUsable(fit.outcome);
-      shape.shape = fit.shape;
-      shape.outcome = fit.outcome;
-      shape.fit_message = fit.message;
-      shape.fit_iterations = fit.iterations;
-      shape.warm_started = warm;
-      shape.fit_points = static_cast<int>(fit_points.size());
-      shape.last_fit_plan_length_s = plan_length_s;
-      ++shape.fits;
-      shape.fitted_this_update = true;
-      ++summary.fitted;
-      if (!shape.active) ++summary.refit_inactive;
-      if (!shape.has_fit) ++summary.failed_fits;
-    }
-    if (shape.active && shape.has_fit) {
+    if (!shape.active) continue;
+    Fit(&shape, &summary);
+    if (shape.has_fit) {
       shape.missing = EstimateMissingSurface(shape.shape, shape.points_W, config_.missing);
       if (shape.missing.enters_planning) ++summary.entering_planning;
     }
   }
   shapes_ = std::move(next);
   return summary;
+}
+
+void ShapeTracker::RefitInactive(UpdateSummary* summary) {
+  NBV_CHECK_MSG(updated_, "RefitInactive needs a preceding UpdateActive");
+  for (TrackedShape& shape : shapes_) {
+    if (shape.active || shape.fitted_this_update) continue;
+    const bool due = shape.fits == 0 || last_plan_length_s_ - shape.last_fit_plan_length_s >=
+                                            config_.inactive_refit_interval_s;
+    if (due) Fit(&shape, summary);
+  }
+}
+
+void ShapeTracker::Fit(TrackedShape* shape, UpdateSummary* summary) const {
+  const std::vector<Eigen::Vector3d> normals =
+      EstimateNormals(shape->points_W, config_.normal_radius_m);
+  shape->center_estimate_W = EstimateCenter(shape->points_W, normals, config_.center_lambda);
+  const bool warm = shape->has_fit;
+  const std::vector<Eigen::Vector3d> fit_points =
+      StridedSubset(shape->points_W, config_.max_fit_points);
+  const FitResult fit = FitSuperellipsoid(fit_points, shape->center_estimate_W, config_.fit,
+                                          warm ? &shape->shape : nullptr);
+  shape->has_fit = IsUsable(fit.outcome);
+  shape->shape = fit.shape;
+  shape->outcome = fit.outcome;
+  shape->fit_message = fit.message;
+  shape->fit_iterations = fit.iterations;
+  shape->warm_started = warm;
+  shape->fit_points = static_cast<int>(fit_points.size());
+  shape->last_fit_plan_length_s = last_plan_length_s_;
+  ++shape->fits;
+  shape->fitted_this_update = true;
+  ++summary->fitted;
+  if (!shape->active) ++summary->refit_inactive;
+  if (!shape->has_fit) ++summary->failed_fits;
 }
 
 }  // namespace nbv::completion

@@ -120,13 +120,25 @@ class ShapeTracker {
   //    recorded in the shape's outcome and message.
   // 5. Missing surfaces of the active shapes with a fit.
   // plan_length_s must be finite and not less than in the previous update.
+  // Update is UpdateActive followed by RefitInactive; the two are separate so that callers can
+  // time the paper's two loops (the active set after every view, the inactive set every 4 s)
+  // apart. Fits of different shapes are independent, so the split changes no result.
   UpdateSummary Update(const PointCloud& surface_W, double plan_length_s);
+  // Steps 1-3, the fits of step 4 for the active shapes, and step 5.
+  UpdateSummary UpdateActive(const PointCloud& surface_W, double plan_length_s);
+  // The fits of step 4 for the inactive shapes that are due at the plan length of the latest
+  // UpdateActive; adds them to *summary (fitted, refit_inactive, failed_fits). Requires a
+  // preceding UpdateActive; calling it twice fits nothing the second time.
+  void RefitInactive(UpdateSummary* summary);
 
   // The shapes of the latest update, ordered by id.
   const std::vector<TrackedShape>& shapes() const { return shapes_; }
   const ShapeCompletionConfig& config() const { return config_; }
 
  private:
+  // Step 4 for one shape at the latest plan length.
+  void Fit(TrackedShape* shape, UpdateSummary* summary) const;
+
   ShapeCompletionConfig config_;
   std::vector<TrackedShape> shapes_;
   int next_id_ = 0;

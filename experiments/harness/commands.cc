@@ -302,7 +302,9 @@ const char* kReconstructHelp =
     "Renders each view of the views file from a free-flying camera (the arm stays at home), runs\n"
     "the pipeline after each one (fruit TSDF, occupancy map, superellipsoid shape completion) and\n"
     "evaluates it against the ground truth. Simulated plan length advances 1 s per view. Prints a\n"
-    "line per view and writes into DIR:\n"
+    "line per view, then the median and maximum time of each stage (shape completion of the\n"
+    "active set apart from the inactive set's refits, which are due every 4 s), and writes into\n"
+    "DIR:\n"
     "  views.csv            one row per view: detected fruits, volume accuracy, Chamfer, timings\n"
     "  fruits.csv           the final state per ground-truth fruit\n"
     "  tsdf_surface.ply     the TSDF fruit surface cloud\n"
@@ -326,10 +328,14 @@ std::string TimingReport(const std::vector<ViewTiming>& timings) {
            Fixed(*std::max_element(ms.begin(), ms.end()), 1) +
            " ms (target <= " + Fixed(target_ms, 0) + ")";
   };
+  std::vector<double> inactive;
+  for (const ViewTiming& t : timings) inactive.push_back(t.inactive_refit_ms);
   return "timing per view, single-threaded, median / max: " +
          stage("tsdf", &ViewTiming::tsdf_ms, 10) + ", " +
          stage("occupancy", &ViewTiming::occupancy_ms, 80) + ", " +
-         stage("completion", &ViewTiming::completion_ms, 40) + "\n";
+         stage("completion of the active set", &ViewTiming::completion_ms, 40) +
+         "; inactive-set refits " + Fixed(metrics::Median(inactive), 1) + " / " +
+         Fixed(*std::max_element(inactive.begin(), inactive.end()), 1) + " ms\n";
 }
 
 int RunReconstruct(const std::vector<std::string>& args, std::ostream& out) {
@@ -368,7 +374,7 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out) {
       "view,x_m,y_m,z_m,fruit_points,surface_points,shapes,detected,fruits,mean_accuracy_fitted,"
       "mean_accuracy_mesh,mean_center_error_mm,chamfer_reconstruction_to_truth_mm,"
       "chamfer_truth_to_reconstruction_mm,chamfer_mean_mm,render_ms,tsdf_ms,surface_ms,"
-      "occupancy_ms,completion_ms\n";
+      "occupancy_ms,completion_ms,inactive_refit_ms\n";
   out << "view  detected  accuracy(fitted / mesh)  Chamfer r->t / t->r mm  shapes\n";
   Evaluation evaluation;
   std::vector<ViewTiming> timings;
@@ -388,25 +394,26 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out) {
     evaluation = Evaluate(truth, reconstruction.Detections());
     const EvaluationSummary& s = evaluation.summary;
     const Eigen::Vector3d& p = views.views[i].position_m;
-    views_csv += std::to_string(i) + "," + Fixed(p.x(), 4) + "," + Fixed(p.y(), 4) + "," +
-                 Fixed(p.z(), 4) + "," + std::to_string(fruit_points) + "," +
-                 std::to_string(reconstruction.surface().size()) + "," +
-                 std::to_string(reconstruction.tracker().shapes().size()) + "," +
-                 std::to_string(s.detected) + "," + std::to_string(s.fruits) + "," +
-                 Fixed(s.mean_accuracy_fitted, 4) + "," + Fixed(s.mean_accuracy_mesh, 4) + "," +
-                 Fixed(s.mean_center_error_m * 1e3, 2) + "," +
-                 Fixed(s.mean_chamfer_reconstruction_to_truth_mm, 3) + "," +
-                 Fixed(s.mean_chamfer_truth_to_reconstruction_mm, 3) + "," +
-                 Fixed(s.mean_chamfer_mm, 3) + "," + Fixed(render_ms, 1) + "," +
-                 Fixed(timing.tsdf_ms, 2) + "," + Fixed(timing.surface_ms, 2) + "," +
-                 Fixed(timing.occupancy_ms, 2) + "," + Fixed(timing.completion_ms, 2) + "\n";
+    views_csv +=
+        std::to_string(i) + "," + Fixed(p.x(), 4) + "," + Fixed(p.y(), 4) + "," + Fixed(p.z(), 4) +
+        "," + std::to_string(fruit_points) + "," + std::to_string(reconstruction.surface().size()) +
+        "," + std::to_string(reconstruction.tracker().shapes().size()) + "," +
+        std::to_string(s.detected) + "," + std::to_string(s.fruits) + "," +
+        Fixed(s.mean_accuracy_fitted, 4) + "," + Fixed(s.mean_accuracy_mesh, 4) + "," +
+        Fixed(s.mean_center_error_m * 1e3, 2) + "," +
+        Fixed(s.mean_chamfer_reconstruction_to_truth_mm, 3) + "," +
+        Fixed(s.mean_chamfer_truth_to_reconstruction_mm, 3) + "," + Fixed(s.mean_chamfer_mm, 3) +
+        "," + Fixed(render_ms, 1) + "," + Fixed(timing.tsdf_ms, 2) + "," +
+        Fixed(timing.surface_ms, 2) + "," + Fixed(timing.occupancy_ms, 2) + "," +
+        Fixed(timing.completion_ms, 2) + "," + Fixed(timing.inactive_refit_ms, 2) + "\n";
     out << std::setw(4) << i << std::setw(7) << s.detected << "/" << s.fruits << "   "
         << Fixed(100 * s.mean_accuracy_fitted, 1) << " % / " << Fixed(100 * s.mean_accuracy_mesh, 1)
         << " %          " << Fixed(s.mean_chamfer_reconstruction_to_truth_mm, 2) << " / "
         << Fixed(s.mean_chamfer_truth_to_reconstruction_mm, 2) << "          "
         << reconstruction.tracker().shapes().size() << "   (tsdf " << Fixed(timing.tsdf_ms, 1)
         << " ms, occupancy " << Fixed(timing.occupancy_ms, 1) << " ms, completion "
-        << Fixed(timing.completion_ms, 1) << " ms)\n";
+        << Fixed(timing.completion_ms, 1) << " ms, inactive refits "
+        << Fixed(timing.inactive_refit_ms, 1) << " ms)\n";
   }
 
   const std::string fruits_csv = FruitsCsv(evaluation, truth, *world);

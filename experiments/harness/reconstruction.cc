@@ -27,8 +27,12 @@ ViewTiming Reconstruction::AddView(const PointCloud& cloud_W, const Pose& T_W_C,
   timing.surface_ms = stopwatch.ElapsedMs();
 
   stopwatch.Restart();
-  tracker_.Update(surface_, plan_length_s);
+  completion::ShapeTracker::UpdateSummary summary = tracker_.UpdateActive(surface_, plan_length_s);
   timing.completion_ms = stopwatch.ElapsedMs();
+
+  stopwatch.Restart();
+  tracker_.RefitInactive(&summary);
+  timing.inactive_refit_ms = stopwatch.ElapsedMs();
   return timing;
 }
 

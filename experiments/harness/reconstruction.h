@@ -31,7 +31,10 @@ struct ViewTiming {
   double tsdf_ms = 0.0;     // integration of the fruit points
   double surface_ms = 0.0;  // TSDF surface extraction
   double occupancy_ms = 0.0;
-  double completion_ms = 0.0;  // clustering, fits and missing surfaces
+  // Shape completion, the paper's 1 s loop: clustering, fits of the active set, missing surfaces.
+  double completion_ms = 0.0;
+  // The inactive set's fits that were due (the 4 s loop; 0 in most views).
+  double inactive_refit_ms = 0.0;
 };
 
 // What a trial knows about the world: the fruit TSDF, the occupancy map and the tracked shapes.
