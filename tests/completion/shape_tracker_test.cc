@@ -223,6 +223,44 @@ TEST(ShapeTrackerTest, InactiveShapeIsRefitOnlyAfterFourSecondsOfPlanLength) {
   EXPECT_EQ(tracker.shapes()[0].last_fit_plan_length_s, 8.0);
 }
 
+TEST(ShapeTrackerTest, UpdateActiveLeavesInactiveFitsToRefitInactive) {
+  // Twelve clusters, ten active: UpdateActive fits only those ten; RefitInactive fits the two
+  // new inactive ones; the pair gives exactly what Update gives.
+  Rng rng(21);
+  std::vector<PointCloud> clouds(2);
+  for (auto& cloud : clouds) {
+    for (int k = 11; k >= 0; --k)
+      Append(SeenSurface(Fruit(GridCenter(k)), 200 + 20 * k, rng), &cloud);
+  }
+  ShapeTracker split({}), whole({});
+  for (int i = 0; i < 2; ++i) {
+    const double plan_length_s = 4.0 * i;  // the second update is due for the inactive shapes
+    ShapeTracker::UpdateSummary summary = split.UpdateActive(clouds[i], plan_length_s);
+    EXPECT_EQ(summary.fitted, 10) << "update " << i << ": the active set only";
+    EXPECT_EQ(summary.refit_inactive, 0);
+    for (const TrackedShape& t : split.shapes()) {
+      EXPECT_EQ(t.fitted_this_update, t.active) << "update " << i << ", id " << t.id;
+    }
+    split.RefitInactive(&summary);
+    EXPECT_EQ(summary.fitted, 12) << "update " << i;
+    EXPECT_EQ(summary.refit_inactive, 2) << "update " << i;
+    split.RefitInactive(&summary);
+    EXPECT_EQ(summary.fitted, 12) << "a second call fits nothing";
+
+    const ShapeTracker::UpdateSummary expected = whole.Update(clouds[i], plan_length_s);
+    EXPECT_EQ(expected.fitted, summary.fitted);
+    ASSERT_EQ(split.shapes().size(), whole.shapes().size());
+    for (size_t j = 0; j < split.shapes().size(); ++j) {
+      const TrackedShape& a = split.shapes()[j];
+      const TrackedShape& b = whole.shapes()[j];
+      EXPECT_EQ(a.id, b.id);
+      EXPECT_EQ(a.shape.T_W_S.matrix(), b.shape.T_W_S.matrix()) << "id " << a.id;
+      EXPECT_EQ(a.shape.semi_axes_m, b.shape.semi_axes_m) << "id " << a.id;
+      EXPECT_EQ(a.missing.missing_points_W, b.missing.missing_points_W) << "id " << a.id;
+    }
+  }
+}
+
 TEST(ShapeTrackerTest, WarmStartFromThePreviousFitNeedsFewerIterations) {
   // Two scans of one fruit (independent noise). The second fit of a tracker that saw the first
   // scan starts from that fit; a fresh tracker fits the second scan from the baseline's start.
