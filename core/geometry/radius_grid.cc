@@ -68,24 +68,28 @@ RadiusGrid::RadiusGrid(const std::vector<Eigen::Vector3d>& points, double radius
   cell_begin.push_back(static_cast<uint32_t>(n));
 
   // Runs: for each of the 3 x 3 columns around a cell, the sorted positions of the cells
-  // (x + dx, y + dy, z - 1 .. z + 1), which are consecutive in key order.
+  // (x + dx, y + dy, z - 1 .. z + 1), which are consecutive in key order. A column's keys are the
+  // cell's key plus a constant, so over the cells in key order each column's bounds only move
+  // forward: nine merge-like sweeps instead of a binary search per cell and column.
   runs_.resize(cell_keys.size());
-  const uint64_t z_mask = (uint64_t{1} << kBits) - 1;
-  const uint64_t y_mask = z_mask << kBits;
-  for (size_t c = 0; c < cell_keys.size(); ++c) {
-    const uint64_t key = cell_keys[c];
-    const int64_t x = static_cast<int64_t>(key >> (2 * kBits));
-    const int64_t y = static_cast<int64_t>((key & y_mask) >> kBits);
-    const int64_t z = static_cast<int64_t>(key & z_mask);
-    int run = 0;
-    for (int64_t dx = -1; dx <= 1; ++dx) {
-      for (int64_t dy = -1; dy <= 1; ++dy, ++run) {
-        const uint64_t first = Key(x + dx, y + dy, z - 1);
-        const uint64_t last = Key(x + dx, y + dy, z + 1);
-        const auto lo = std::lower_bound(cell_keys.begin(), cell_keys.end(), first);
-        const auto hi = std::upper_bound(lo, cell_keys.end(), last);
-        runs_[c][2 * run] = cell_begin[lo - cell_keys.begin()];
-        runs_[c][2 * run + 1] = cell_begin[hi - cell_keys.begin()];
+  const size_t num_cells = cell_keys.size();
+  int run = 0;
+  for (int64_t dx = -1; dx <= 1; ++dx) {
+    for (int64_t dy = -1; dy <= 1; ++dy, ++run) {
+      // Key(x + dx, y + dy, z) - Key(x, y, z), as unsigned wrap-around arithmetic; the clamped
+      // coordinates keep every neighbour coordinate in range, so no field borrows from the next.
+      const uint64_t offset =
+          (static_cast<uint64_t>(dx) << (2 * kBits)) + (static_cast<uint64_t>(dy) << kBits);
+      size_t lo = 0;
+      size_t hi = 0;
+      for (size_t c = 0; c < num_cells; ++c) {
+        const uint64_t first = cell_keys[c] + offset - 1;
+        const uint64_t last = cell_keys[c] + offset + 1;
+        while (lo < num_cells && cell_keys[lo] < first) ++lo;
+        if (hi < lo) hi = lo;
+        while (hi < num_cells && cell_keys[hi] <= last) ++hi;
+        runs_[c][2 * run] = cell_begin[lo];
+        runs_[c][2 * run + 1] = cell_begin[hi];
       }
     }
   }
