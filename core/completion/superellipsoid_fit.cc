@@ -251,6 +251,7 @@ FitResult FitSuperellipsoid(const std::vector<Eigen::Vector3d>& points_W,
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = config.max_iterations;
+  if (!config.projected_line_search) options.max_num_line_search_step_size_iterations = 0;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;

@@ -26,6 +26,14 @@ struct FitConfig {
   double axis_max_m = 0.15;
   double exponent_min = 0.3;
   double exponent_max = 0.9;
+  // Ceres' projected line search after each trust-region step of this bounded problem (Ceres'
+  // default, which the baseline ran). It costs an extra residual-and-Jacobian evaluation per
+  // iteration plus backtracking where a bound is active; without it (the default here) each
+  // step is clamped onto the bounds, still Levenberg-Marquardt. On the scenario-1 ring it
+  // changes no detected volume by more than 0.1 % and makes the active-set fits ~2x faster;
+  // the one visible difference is the ground-truth reference fit of one fruit (375.0 ml with
+  // it, 368.0 ml without, against a 366.8 ml mesh).
+  bool projected_line_search = false;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -39,6 +47,7 @@ struct FitConfig {
     a->Visit("exponent_min", &exponent_min, config::Range::Closed(0.1, 2.0));
     a->Visit("exponent_max", &exponent_max, config::Range::Closed(0.1, 2.0));
     a->Require(exponent_min <= exponent_max, "exponent_max", "must be >= exponent_min");
+    a->Visit("projected_line_search", &projected_line_search);
   }
 };
 

@@ -91,6 +91,26 @@ TEST(SuperellipsoidFitTest, PartialNoisyViewRecoversVolumeAndCentre) {
   }
 }
 
+TEST(SuperellipsoidFitTest, ProjectedLineSearchReachesTheSameShapeOnAPartialView) {
+  // Ceres' projected line search (on for the baseline, off by default here) must not change the
+  // fit of the acceptance case: the two shapes agree to 0.5 % in volume and 0.5 mm in centre.
+  const Superellipsoid truth = Truth();
+  Rng rng(8);
+  const Eigen::Vector3d view = ViewDirection();
+  const auto points = NoisySurface(truth, 2000, 0.001, rng, &view);
+  const Eigen::Vector3d estimate = truth.center_W() + 0.01 * view;
+  FitConfig with_search;
+  with_search.projected_line_search = true;
+  const FitResult clamped = FitSuperellipsoid(points, estimate, FitConfig{});
+  const FitResult searched = FitSuperellipsoid(points, estimate, with_search);
+  ASSERT_EQ(clamped.outcome, FitOutcome::kConverged) << clamped.message;
+  ASSERT_EQ(searched.outcome, FitOutcome::kConverged) << searched.message;
+  EXPECT_NEAR(clamped.shape.Volume() / searched.shape.Volume(), 1.0, 0.005)
+      << "clamped steps " << clamped.shape.Volume() << " m^3, line search "
+      << searched.shape.Volume() << " m^3";
+  EXPECT_LT((clamped.shape.center_W() - searched.shape.center_W()).norm(), 5e-4);
+}
+
 // Unit outward normal of `s` at p_W, from the gradient of F by central differences.
 Eigen::Vector3d SurfaceNormal(const Superellipsoid& s, const Eigen::Vector3d& p_W) {
   Eigen::Vector3d gradient;
