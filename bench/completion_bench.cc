@@ -11,6 +11,7 @@
 #include "core/common/rng.h"
 #include "core/completion/clustering.h"
 #include "core/completion/normals.h"
+#include "core/completion/radial_residual.h"
 #include "core/completion/shape_tracker.h"
 #include "core/completion/superellipsoid_fit.h"
 #include "core/geometry/point_cloud.h"
@@ -104,6 +105,34 @@ void BM_FitSuperellipsoid(benchmark::State& state) {
   state.counters["iterations"] = iterations;
 }
 BENCHMARK(BM_FitSuperellipsoid)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The fit's residuals of one fruit's points, with (state.range(0) = 1) or without the Jacobian:
+// the work of one Ceres evaluation, without Ceres.
+void BM_RadialResiduals(benchmark::State& state) {
+  std::vector<Superellipsoid> truth;
+  const auto fruits = FourteenFruits(&truth);
+  const std::vector<Eigen::Vector3d>& points = fruits[0];
+  const Superellipsoid& s = truth[0];
+  const double shape[5] = {s.semi_axes_m.x(), s.semi_axes_m.y(), s.semi_axes_m.z(), s.e1, s.e2};
+  const Eigen::Vector3d t = s.center_W();
+  const Eigen::Quaterniond r(s.T_W_S.linear());
+  const double q[4] = {r.w(), r.x(), r.y(), r.z()};
+  const size_t n = points.size();
+  std::vector<double> residuals(n), d_shape(5 * n), d_t(3 * n), d_q(4 * n);
+  const bool jacobian = state.range(0) != 0;
+  for (auto _ : state) {
+    completion::internal::RadialResiduals(
+        points, shape, t.data(), q, residuals.data(), jacobian ? d_shape.data() : nullptr,
+        jacobian ? d_t.data() : nullptr, jacobian ? d_q.data() : nullptr);
+    benchmark::DoNotOptimize(residuals.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["points"] = static_cast<double>(n);
+  state.counters["ns_per_point"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_RadialResiduals)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // One ShapeTracker update of all fourteen fruits after a first one (ten active, warm fits).
 void BM_ShapeTrackerUpdate(benchmark::State& state) {
