@@ -27,13 +27,14 @@ struct FitConfig {
   double exponent_min = 0.3;
   double exponent_max = 0.9;
   // Ceres' projected line search after each trust-region step of this bounded problem (Ceres'
-  // default, which the baseline ran). It costs an extra residual-and-Jacobian evaluation per
-  // iteration plus backtracking where a bound is active; without it (the default here) each
-  // step is clamped onto the bounds, still Levenberg-Marquardt. On the scenario-1 ring it
-  // changes no detected volume by more than 0.1 % and makes the active-set fits ~2x faster;
-  // the one visible difference is the ground-truth reference fit of one fruit (375.0 ml with
-  // it, 368.0 ml without, against a 366.8 ml mesh).
-  bool projected_line_search = false;
+  // default, which the baseline ran; on by default). It costs an extra residual-and-Jacobian
+  // evaluation per iteration plus backtracking where a bound is active; without it each step is
+  // clamped onto the bounds, still Levenberg-Marquardt, and the active-set fits are ~2x faster.
+  // Well-posed fits do not care (the scenario-1 ring: no detected volume moves by 0.1 %), but
+  // fits of ill-posed clusters (two merged fruits, a sliver) do: in trials, clamped steps grew
+  // such fits to 1191 ml instead of 744 ml and 1398 ml instead of 249 ml, which moved mean
+  // volume accuracy by 12-27 points. Off is for speed studies, not for baseline comparisons.
+  bool projected_line_search = true;
 
   template <typename Archive>
   void Serialize(Archive* a) {

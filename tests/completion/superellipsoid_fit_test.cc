@@ -92,17 +92,18 @@ TEST(SuperellipsoidFitTest, PartialNoisyViewRecoversVolumeAndCentre) {
 }
 
 TEST(SuperellipsoidFitTest, ProjectedLineSearchReachesTheSameShapeOnAPartialView) {
-  // Ceres' projected line search (on for the baseline, off by default here) must not change the
-  // fit of the acceptance case: the two shapes agree to 0.5 % in volume and 0.5 mm in centre.
+  // Switching Ceres' projected line search off (clamped steps; on by default, as the baseline
+  // ran it) must not change the fit of the acceptance case: the two shapes agree to 0.5 % in
+  // volume and 0.5 mm in centre.
   const Superellipsoid truth = Truth();
   Rng rng(8);
   const Eigen::Vector3d view = ViewDirection();
   const auto points = NoisySurface(truth, 2000, 0.001, rng, &view);
   const Eigen::Vector3d estimate = truth.center_W() + 0.01 * view;
-  FitConfig with_search;
-  with_search.projected_line_search = true;
-  const FitResult clamped = FitSuperellipsoid(points, estimate, FitConfig{});
-  const FitResult searched = FitSuperellipsoid(points, estimate, with_search);
+  FitConfig clamped_steps;
+  clamped_steps.projected_line_search = false;
+  const FitResult clamped = FitSuperellipsoid(points, estimate, clamped_steps);
+  const FitResult searched = FitSuperellipsoid(points, estimate, FitConfig{});
   ASSERT_EQ(clamped.outcome, FitOutcome::kConverged) << clamped.message;
   ASSERT_EQ(searched.outcome, FitOutcome::kConverged) << searched.message;
   EXPECT_NEAR(clamped.shape.Volume() / searched.shape.Volume(), 1.0, 0.005)
