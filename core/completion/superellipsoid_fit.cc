@@ -35,8 +35,15 @@ constexpr double kPriorOffset = 0.001;
 // quaternion (w, x, y, z), Ceres' order.
 enum ShapeIndex { kA = 0, kB = 1, kC = 2, kE1 = 3, kE2 = 4, kShapeSize = 5 };
 
-// Every point's radial residual as one block with analytic derivatives (internal::RadialResidual):
+// Every point's radial residual as one block with analytic derivatives (internal::RadialResiduals):
 // the autodiff version it replaces spent ~2 us per point and iteration in 12-wide jets of pow().
+//
+// Ceres evaluates the same parameters more than once: with bounds, its projected line search
+// evaluates residuals and Jacobians at the candidate step, and once the step is accepted the
+// trust-region loop evaluates the cost and then the Jacobian at that very point again. The cost
+// therefore remembers its latest evaluation and copies it when the parameters are bitwise the
+// same; the function is deterministic, so that changes no result, only the work. Not
+// thread-safe, like the single-threaded solve that owns it.
 class RadialCost : public ceres::CostFunction {
  public:
   explicit RadialCost(const std::vector<Eigen::Vector3d>& points_W) : points_W_(points_W) {
@@ -46,17 +53,62 @@ class RadialCost : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
+    const size_t n = points_W_.size();
     const bool want = jacobians != nullptr;
+    const bool want_all =
+        want && jacobians[0] != nullptr && jacobians[1] != nullptr && jacobians[2] != nullptr;
+    const bool same =
+        cached_ &&
+        std::equal(parameters[0], parameters[0] + kShapeSize, cached_parameters_.begin()) &&
+        std::equal(parameters[1], parameters[1] + 3, cached_parameters_.begin() + 5) &&
+        std::equal(parameters[2], parameters[2] + 4, cached_parameters_.begin() + 8);
+    if (same && (!want || cached_jacobians_)) {
+      std::copy(cached_residuals_.begin(), cached_residuals_.end(), residuals);
+      if (want) {
+        const int sizes[3] = {kShapeSize, 3, 4};
+        size_t offset = 0;
+        for (int b = 0; b < 3; ++b) {
+          if (jacobians[b] != nullptr) {
+            std::copy(cached_jacobian_.begin() + offset,
+                      cached_jacobian_.begin() + offset + sizes[b] * n, jacobians[b]);
+          }
+          offset += sizes[b] * n;
+        }
+      }
+      return cached_finite_;
+    }
     internal::RadialResiduals(points_W_, parameters[0], parameters[1], parameters[2], residuals,
                               want ? jacobians[0] : nullptr, want ? jacobians[1] : nullptr,
                               want ? jacobians[2] : nullptr);
     // Ceres' Jacobian blocks are row-major: row i is point i, as RadialResiduals writes them.
-    const Eigen::Index n = static_cast<Eigen::Index>(points_W_.size());
-    return Eigen::Map<const Eigen::ArrayXd>(residuals, n).allFinite();
+    const bool finite = Eigen::Map<const Eigen::ArrayXd>(residuals, n).allFinite();
+
+    cached_ = true;
+    std::copy(parameters[0], parameters[0] + kShapeSize, cached_parameters_.begin());
+    std::copy(parameters[1], parameters[1] + 3, cached_parameters_.begin() + 5);
+    std::copy(parameters[2], parameters[2] + 4, cached_parameters_.begin() + 8);
+    cached_residuals_.assign(residuals, residuals + n);
+    cached_finite_ = finite;
+    cached_jacobians_ = want_all;
+    if (want_all) {
+      cached_jacobian_.resize(12 * n);
+      std::copy(jacobians[0], jacobians[0] + kShapeSize * n, cached_jacobian_.begin());
+      std::copy(jacobians[1], jacobians[1] + 3 * n, cached_jacobian_.begin() + kShapeSize * n);
+      std::copy(jacobians[2], jacobians[2] + 4 * n, cached_jacobian_.begin() + 8 * n);
+    }
+    return finite;
   }
 
  private:
   const std::vector<Eigen::Vector3d>& points_W_;  // outlives the problem (FitSuperellipsoid)
+  // The latest evaluation: parameters (shape, t, q), residuals and, when all three blocks were
+  // asked for, the Jacobians one block after the other.
+  mutable bool cached_ = false;
+  mutable bool cached_jacobians_ = false;
+  mutable bool cached_finite_ = false;
+  mutable std::array<double, 12> cached_parameters_{};
+  mutable std::vector<double> cached_residuals_;
+  mutable std::vector<double> cached_jacobian_;
 };
 
 struct CenterPrior {
