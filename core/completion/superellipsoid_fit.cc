@@ -407,51 +407,55 @@ void RadialResidualChunk(const std::vector<Eigen::Vector3d>& points_W, Eigen::In
   const ChunkArray sx = x.square() + kPowEpsilon;
   const ChunkArray sy = y.square() + kPowEpsilon;
   const ChunkArray sz = z.square() + kPowEpsilon;
-  // Powers as exp(k log u): the logarithms are needed for the exponent derivatives anyway.
+  // Everything in logarithms: X = |x|^(2/e2), Y, Z = |z|^(2/e1), P = (X + Y)^(e2/e1), F = P + Z.
+  // A sum of two powers is taken as log(X + Y) = max + log1p(exp(-|log X - log Y|)), which also
+  // gives the shares X / (X + Y) and Y / (X + Y) that the derivatives need; likewise for P + Z.
+  // That is 3 log, 2 log1p and 3 exp per point, where powers and sums took 5 log and 5 exp.
   const ChunkArray log_sx = sx.log(), log_sy = sy.log(), log_sz = sz.log();
-  const ChunkArray X = (log_sx / e2).exp();
-  const ChunkArray Y = (log_sy / e2).exp();
-  const ChunkArray Z = (log_sz / e1).exp();
-  const ChunkArray xy = X + Y;
-  const ChunkArray log_xy = xy.log();
+  const ChunkArray log_X = log_sx / e2, log_Y = log_sy / e2;
+  const ChunkArray t_xy = (-(log_X - log_Y).abs()).exp();  // smaller share / larger, in (0, 1]
+  const ChunkArray log_xy = log_X.max(log_Y) + t_xy.log1p();
+  const ChunkArray big_xy = 1.0 / (1.0 + t_xy);
+  const ChunkArray share_X = (log_X >= log_Y).select(big_xy, t_xy * big_xy);  // X / (X + Y)
+  const ChunkArray share_Y = 1.0 - share_X;                                   // Y / (X + Y)
   const double k = e2 / e1;
-  const ChunkArray Pw = (k * log_xy).exp();
-  const ChunkArray f = Pw + Z;
-  const ChunkArray log_f = f.log();
-  const ChunkArray g = (-0.5 * e1 * log_f).exp();
+  const ChunkArray log_P = k * log_xy, log_Z = log_sz / e1;
+  const ChunkArray t_f = (-(log_P - log_Z).abs()).exp();
+  const ChunkArray log_f = log_P.max(log_Z) + t_f.log1p();
+  const ChunkArray big_f = 1.0 / (1.0 + t_f);
+  const ChunkArray share_P = (log_P >= log_Z).select(big_f, t_f * big_f);  // P / F
+  const ChunkArray share_Z = 1.0 - share_P;                                // Z / F
+  const ChunkArray g = (-0.5 * e1 * log_f).exp();                          // F^(-e1/2)
   const ChunkArray norm = (U.colwise().squaredNorm().array().transpose() + kNormEpsilon).sqrt();
   Eigen::Map<Eigen::ArrayXd>(residuals + first, m) = norm * (1.0 - g);
   if (d_shape == nullptr && d_t == nullptr && d_q == nullptr) return;
 
-  const ChunkArray dr_df = norm * (0.5 * e1) * g / f;
-  const ChunkArray dP_dxy = k * Pw / xy;
-  const ChunkArray dX_dx = (2.0 / e2) * x * X / sx;
-  const ChunkArray dY_dy = (2.0 / e2) * y * Y / sy;
-  const ChunkArray dZ_dz = (2.0 / e1) * z * Z / sz;
+  // h = dr/dF * F; then dr/dF * dF/dx = h * (P / F) * k * (X / (X + Y)) * 2x / (e2 x^2), etc.
+  const ChunkArray h = norm * (0.5 * e1) * g;
+  const ChunkArray hP = h * share_P;
+  const ChunkArray hZ = h * share_Z;
+  const ChunkArray cx = hP * (k * 2.0 / e2) * share_X * x / sx;
+  const ChunkArray cy = hP * (k * 2.0 / e2) * share_Y * y / sy;
+  const ChunkArray cz = hZ * (2.0 / e1) * z / sz;
   // dr/du: through ||u|| and through F.
   const ChunkArray radial_part = (1.0 - g) / norm;
   ChunkPoints dr_du(3, m);
-  dr_du.row(0) = (radial_part * U.row(0).array().transpose() + dr_df * dP_dxy * dX_dx / a)
-                     .matrix()
-                     .transpose();
-  dr_du.row(1) = (radial_part * U.row(1).array().transpose() + dr_df * dP_dxy * dY_dy / b)
-                     .matrix()
-                     .transpose();
-  dr_du.row(2) =
-      (radial_part * U.row(2).array().transpose() + dr_df * dZ_dz / c).matrix().transpose();
+  dr_du.row(0) = (radial_part * U.row(0).array().transpose() + cx / a).matrix().transpose();
+  dr_du.row(1) = (radial_part * U.row(1).array().transpose() + cy / b).matrix().transpose();
+  dr_du.row(2) = (radial_part * U.row(2).array().transpose() + cz / c).matrix().transpose();
   if (d_shape != nullptr) {
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, kShapeSize, Eigen::RowMajor>> J(
         d_shape + first * kShapeSize, m, kShapeSize);
-    J.col(kA) = (dr_df * dP_dxy * dX_dx * (-x / a)).matrix();
-    J.col(kB) = (dr_df * dP_dxy * dY_dy * (-y / b)).matrix();
-    J.col(kC) = (dr_df * dZ_dz * (-z / c)).matrix();
-    const ChunkArray dP_de1 = Pw * log_xy * (-e2 / (e1 * e1));
-    const ChunkArray dZ_de1 = Z * log_sz * (-1.0 / (e1 * e1));
-    const ChunkArray dg_de1 = g * log_f * -0.5;  // through the exponent -e1/2 only
-    J.col(kE1) = (dr_df * (dP_de1 + dZ_de1) - norm * dg_de1).matrix();
-    const ChunkArray dX_de2 = X * log_sx * (-1.0 / (e2 * e2));
-    const ChunkArray dY_de2 = Y * log_sy * (-1.0 / (e2 * e2));
-    J.col(kE2) = (dr_df * (Pw * log_xy / e1 + dP_dxy * (dX_de2 + dY_de2))).matrix();
+    J.col(kA) = (cx * (-x / a)).matrix();
+    J.col(kB) = (cy * (-y / b)).matrix();
+    J.col(kC) = (cz * (-z / c)).matrix();
+    // e1 enters P's exponent, Z's exponent and the outer exponent -e1/2.
+    J.col(kE1) = (hP * log_xy * (-e2 / (e1 * e1)) + hZ * log_sz * (-1.0 / (e1 * e1)) +
+                  norm * g * log_f * 0.5)
+                     .matrix();
+    // e2 enters P's exponent and the exponents of X and Y.
+    J.col(kE2) =
+        (hP * (log_xy / e1 - (k / (e2 * e2)) * (share_X * log_sx + share_Y * log_sy))).matrix();
   }
   if (d_t != nullptr) Eigen::Map<Eigen::Matrix3Xd>(d_t + first * 3, 3, m) = -(R * dr_du);
   if (d_q != nullptr) {
