@@ -70,7 +70,9 @@ std::vector<Eigen::Vector3d> EstimateNormals(const std::vector<Eigen::Vector3d>&
     Eigen::Matrix3d sum_outer;
     sum_outer << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
     const Eigen::Matrix3d covariance = sum_outer / n - mean * mean.transpose();
-    solver.compute(covariance);
+    // Closed form, like PCL's eigen33 behind the baseline's NormalEstimation; the iterative
+    // solver cost ~10 % more here for no difference in the ring's result.
+    solver.computeDirect(covariance);
     if (solver.info() != Eigen::Success) continue;
     const Eigen::Vector3d eigenvalues = solver.eigenvalues();  // ascending
     if (!(eigenvalues(2) > 0.0) || !(eigenvalues(1) > kMinPlanarity * eigenvalues(2))) continue;
