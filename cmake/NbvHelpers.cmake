@@ -36,5 +36,10 @@ function(nbv_set_warnings target)
   if(NBV_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    # Under ASan, Eigen switches to its own offset-pointer aligned allocator. Debian's OMPL (and
+    # Ceres) are built without ASan and free Eigen storage with plain free(), so an Eigen
+    # template instantiated in our code and freed in theirs is an invalid free. glibc's (and
+    # ASan's) malloc is 16-byte aligned on LP64, which is what Eigen assumes without ASan.
+    target_compile_definitions(${target} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
   endif()
 endfunction()
