@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -41,9 +42,9 @@ enum ShapeIndex { kA = 0, kB = 1, kC = 2, kE1 = 3, kE2 = 4, kShapeSize = 5 };
 // Ceres evaluates the same parameters more than once: with bounds, its projected line search
 // evaluates residuals and Jacobians at the candidate step, and once the step is accepted the
 // trust-region loop evaluates the cost and then the Jacobian at that very point again. The cost
-// therefore remembers its latest evaluation and copies it when the parameters are bitwise the
-// same; the function is deterministic, so that changes no result, only the work. Not
-// thread-safe, like the single-threaded solve that owns it.
+// therefore keeps its latest evaluation (always with the Jacobian) and copies it when the
+// parameters are bitwise the same; the function is deterministic, so that changes no result, only
+// the work. Not thread-safe, like the single-threaded solve that owns it.
 class RadialCost : public ceres::CostFunction {
  public:
   explicit RadialCost(const std::vector<Eigen::Vector3d>& points_W) : points_W_(points_W) {
@@ -54,57 +55,42 @@ class RadialCost : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     const size_t n = points_W_.size();
-    const bool want = jacobians != nullptr;
-    const bool want_all =
-        want && jacobians[0] != nullptr && jacobians[1] != nullptr && jacobians[2] != nullptr;
-    const bool same =
-        cached_ &&
-        std::equal(parameters[0], parameters[0] + kShapeSize, cached_parameters_.begin()) &&
-        std::equal(parameters[1], parameters[1] + 3, cached_parameters_.begin() + 5) &&
-        std::equal(parameters[2], parameters[2] + 4, cached_parameters_.begin() + 8);
-    if (same && (!want || cached_jacobians_)) {
-      std::copy(cached_residuals_.begin(), cached_residuals_.end(), residuals);
-      if (want) {
-        const int sizes[3] = {kShapeSize, 3, 4};
-        size_t offset = 0;
-        for (int b = 0; b < 3; ++b) {
-          if (jacobians[b] != nullptr) {
-            std::copy(cached_jacobian_.begin() + offset,
-                      cached_jacobian_.begin() + offset + sizes[b] * n, jacobians[b]);
-          }
-          offset += sizes[b] * n;
-        }
-      }
-      return cached_finite_;
-    }
-    internal::RadialResiduals(points_W_, parameters[0], parameters[1], parameters[2], residuals,
-                              want ? jacobians[0] : nullptr, want ? jacobians[1] : nullptr,
-                              want ? jacobians[2] : nullptr);
-    // Ceres' Jacobian blocks are row-major: row i is point i, as RadialResiduals writes them.
-    const bool finite = Eigen::Map<const Eigen::ArrayXd>(residuals, n).allFinite();
-
-    cached_ = true;
-    std::copy(parameters[0], parameters[0] + kShapeSize, cached_parameters_.begin());
-    std::copy(parameters[1], parameters[1] + 3, cached_parameters_.begin() + 5);
-    std::copy(parameters[2], parameters[2] + 4, cached_parameters_.begin() + 8);
-    cached_residuals_.assign(residuals, residuals + n);
-    cached_finite_ = finite;
-    cached_jacobians_ = want_all;
-    if (want_all) {
+    std::array<double, 12> p;
+    std::copy(parameters[0], parameters[0] + kShapeSize, p.begin());
+    std::copy(parameters[1], parameters[1] + 3, p.begin() + 5);
+    std::copy(parameters[2], parameters[2] + 4, p.begin() + 8);
+    if (!cached_ || std::memcmp(p.data(), cached_parameters_.data(), sizeof(p)) != 0) {
+      // Always with the Jacobian: most residual-only evaluations are of a candidate whose
+      // Jacobian Ceres asks for next.
+      cached_ = true;
+      cached_parameters_ = p;
+      cached_residuals_.resize(n);
       cached_jacobian_.resize(12 * n);
-      std::copy(jacobians[0], jacobians[0] + kShapeSize * n, cached_jacobian_.begin());
-      std::copy(jacobians[1], jacobians[1] + 3 * n, cached_jacobian_.begin() + kShapeSize * n);
-      std::copy(jacobians[2], jacobians[2] + 4 * n, cached_jacobian_.begin() + 8 * n);
+      internal::RadialResiduals(points_W_, p.data(), p.data() + 5, p.data() + 8,
+                                cached_residuals_.data(), Block(0), Block(1), Block(2));
+      cached_finite_ = Eigen::Map<const Eigen::ArrayXd>(cached_residuals_.data(), n).allFinite();
     }
-    return finite;
+    std::copy(cached_residuals_.begin(), cached_residuals_.end(), residuals);
+    if (jacobians != nullptr) {
+      // Ceres' Jacobian blocks are row-major: row i is point i, as RadialResiduals writes them.
+      for (int b = 0; b < 3; ++b) {
+        if (jacobians[b] != nullptr) std::copy(Block(b), Block(b + 1), jacobians[b]);
+      }
+    }
+    return cached_finite_;
   }
 
  private:
+  // Start of Jacobian block b (0: shape, 1: t, 2: q; 3: the end) in cached_jacobian_.
+  double* Block(int b) const {
+    static constexpr int kOffset[4] = {0, kShapeSize, kShapeSize + 3, kShapeSize + 7};
+    return cached_jacobian_.data() + kOffset[b] * points_W_.size();
+  }
+
   const std::vector<Eigen::Vector3d>& points_W_;  // outlives the problem (FitSuperellipsoid)
-  // The latest evaluation: parameters (shape, t, q), residuals and, when all three blocks were
-  // asked for, the Jacobians one block after the other.
+  // The latest evaluation: parameters (shape, t, q), residuals and the three Jacobian blocks one
+  // after the other.
   mutable bool cached_ = false;
-  mutable bool cached_jacobians_ = false;
   mutable bool cached_finite_ = false;
   mutable std::array<double, 12> cached_parameters_{};
   mutable std::vector<double> cached_residuals_;
@@ -313,6 +299,7 @@ FitResult FitSuperellipsoid(const std::vector<Eigen::Vector3d>& points_W,
   FitResult result;
   // Ceres' iteration count: summary.iterations also holds the evaluation at the start.
   result.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+  result.line_search_steps = summary.num_line_search_steps;
   const bool finite = AllFinite(shape, kShapeSize) && AllFinite(t, 3) && AllFinite(q, 4) &&
                       std::isfinite(summary.final_cost);
   if (!finite) {

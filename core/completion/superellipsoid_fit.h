@@ -69,7 +69,8 @@ struct FitResult {
   // Always finite. For kTooFewPoints / kInvalidInput it is the starting shape (or, when the
   // centre estimate itself is not finite, a default shape at the origin).
   Superellipsoid shape;
-  int iterations = 0;  // Levenberg-Marquardt iterations (accepted and rejected steps)
+  int iterations = 0;         // Levenberg-Marquardt iterations (accepted and rejected steps)
+  int line_search_steps = 0;  // steps of Ceres' projected line search (0 when it is off)
   // Ceres' cost 1/2 * sum of squared residuals, priors included; 0 when no fit ran.
   double final_cost = 0.0;
 };

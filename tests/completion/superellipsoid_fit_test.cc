@@ -106,6 +106,8 @@ TEST(SuperellipsoidFitTest, ProjectedLineSearchReachesTheSameShapeOnAPartialView
   const FitResult searched = FitSuperellipsoid(points, estimate, FitConfig{});
   ASSERT_EQ(clamped.outcome, FitOutcome::kConverged) << clamped.message;
   ASSERT_EQ(searched.outcome, FitOutcome::kConverged) << searched.message;
+  EXPECT_GT(searched.line_search_steps, 0) << "the default runs Ceres' projected line search";
+  EXPECT_EQ(clamped.line_search_steps, 0) << "projected_line_search = false turns it off";
   EXPECT_NEAR(clamped.shape.Volume() / searched.shape.Volume(), 1.0, 0.005)
       << "clamped steps " << clamped.shape.Volume() << " m^3, line search "
       << searched.shape.Volume() << " m^3";
