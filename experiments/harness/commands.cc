@@ -321,21 +321,19 @@ const char* kReconstructHelp =
 // Median and maximum of one stage over the views, against the per-view targets of SPEC section 3.
 std::string TimingReport(const std::vector<ViewTiming>& timings) {
   if (timings.empty()) return "";
+  // target_ms <= 0: no target to print.
   const auto stage = [&](const char* name, double ViewTiming::*field, double target_ms) {
     std::vector<double> ms;
     for (const ViewTiming& t : timings) ms.push_back(t.*field);
     return std::string(name) + " " + Fixed(metrics::Median(ms), 1) + " / " +
-           Fixed(*std::max_element(ms.begin(), ms.end()), 1) +
-           " ms (target <= " + Fixed(target_ms, 0) + ")";
+           Fixed(*std::max_element(ms.begin(), ms.end()), 1) + " ms" +
+           (target_ms > 0 ? " (target <= " + Fixed(target_ms, 0) + ")" : "");
   };
-  std::vector<double> inactive;
-  for (const ViewTiming& t : timings) inactive.push_back(t.inactive_refit_ms);
   return "timing per view, single-threaded, median / max: " +
          stage("tsdf", &ViewTiming::tsdf_ms, 10) + ", " +
          stage("occupancy", &ViewTiming::occupancy_ms, 80) + ", " +
-         stage("completion of the active set", &ViewTiming::completion_ms, 40) +
-         "; inactive-set refits " + Fixed(metrics::Median(inactive), 1) + " / " +
-         Fixed(*std::max_element(inactive.begin(), inactive.end()), 1) + " ms\n";
+         stage("completion of the active set", &ViewTiming::completion_ms, 40) + "; " +
+         stage("inactive-set refits", &ViewTiming::inactive_refit_ms, 0) + "\n";
 }
 
 int RunReconstruct(const std::vector<std::string>& args, std::ostream& out) {
