@@ -13,6 +13,7 @@ struct PointCloud {
   std::vector<Eigen::Vector3d> points;
   std::vector<Eigen::Matrix<std::uint8_t, 3, 1>> colors;  // empty or one per point
   std::vector<std::uint8_t> is_fruit;                     // empty or one per point
+  std::vector<Eigen::Vector3d> normals;                   // empty or one unit vector per point
 
   size_t size() const { return points.size(); }
   bool empty() const { return points.empty(); }

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include "core/common/check.h"
@@ -325,6 +326,53 @@ std::vector<ObservedTsdfVoxel> TsdfMap::ObservedVoxels() const {
   return result;
 }
 
+namespace {
+
+// The difference quotient of the distance along axis j at voxel v (central where both neighbours
+// are usable, one-sided where one is), or nullopt where neither is. `voxel_at` returns the usable
+// voxel at an index or nullptr.
+template <typename VoxelAt>
+std::optional<double> Slope(const VoxelAt& voxel_at, const Eigen::Matrix<std::int64_t, 3, 1>& v,
+                            int j) {
+  Eigen::Matrix<std::int64_t, 3, 1> lo = v;
+  Eigen::Matrix<std::int64_t, 3, 1> hi = v;
+  lo[j] -= 1;
+  hi[j] += 1;
+  const TsdfVoxel* a = voxel_at(lo);
+  const TsdfVoxel* b = voxel_at(hi);
+  if (a != nullptr && b != nullptr) return 0.5 * (b->distance_m - a->distance_m);
+  const TsdfVoxel* c = voxel_at(v);
+  if (b != nullptr) return b->distance_m - c->distance_m;
+  if (a != nullptr) return c->distance_m - a->distance_m;
+  return std::nullopt;
+}
+
+// Outward unit normal (towards positive distance) at the zero crossing on the edge from voxel a
+// to a + e_k (both usable): the slope along k across the edge, and along each other axis the
+// mean of the slopes at the two voxels. Zero when the gradient vanishes.
+template <typename VoxelAt>
+Eigen::Vector3d EdgeNormal(const VoxelAt& voxel_at, const Eigen::Matrix<std::int64_t, 3, 1>& a,
+                           int k) {
+  Eigen::Matrix<std::int64_t, 3, 1> b = a;
+  b[k] += 1;
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  g[k] = voxel_at(b)->distance_m - voxel_at(a)->distance_m;
+  for (int j = 0; j < 3; ++j) {
+    if (j == k) continue;
+    const std::optional<double> sa = Slope(voxel_at, a, j);
+    const std::optional<double> sb = Slope(voxel_at, b, j);
+    if (sa && sb) {
+      g[j] = 0.5 * (*sa + *sb);
+    } else if (sa || sb) {
+      g[j] = sa ? *sa : *sb;
+    }
+  }
+  const double norm = g.norm();
+  return norm > 0.0 && std::isfinite(norm) ? Eigen::Vector3d(g / norm) : Eigen::Vector3d::Zero();
+}
+
+}  // namespace
+
 PointCloud TsdfMap::ExtractSurface() const {
   PointCloud surface_W;
   const std::int64_t n = config_.block_size_voxels;
@@ -336,6 +384,18 @@ PointCloud TsdfMap::ExtractSurface() const {
 
   for (const Index3& block_index : BlockIndices()) {
     const Block& block = *blocks_.at(block_index);
+    // The usable voxel at `local` (block coordinates, may step one voxel outside the block), or
+    // nullptr.
+    const auto voxel_at = [&](const Index3& local) -> const TsdfVoxel* {
+      const TsdfVoxel* v = nullptr;
+      if ((local.array() >= 0).all() && (local.array() < n).all()) {
+        const TsdfVoxel* row = block.Row(static_cast<size_t>(local.y() + n * local.z()));
+        v = row == nullptr ? nullptr : row + local.x();
+      } else {
+        v = FindVoxel(n * block_index + local);
+      }
+      return v != nullptr && usable(*v) ? v : nullptr;
+    };
     // The blocks across the +x, +y and +z faces, for the voxels on those faces.
     std::array<const Block*, 3> next_blocks{};
     for (int k = 0; k < 3; ++k) {
@@ -384,6 +444,7 @@ PointCloud TsdfMap::ExtractSurface() const {
                 voxel_size;
             p_W[k] += fraction * voxel_size;
             surface_W.points.push_back(p_W);
+            surface_W.normals.push_back(EdgeNormal(voxel_at, Index3(x, y, z), k));
           }
         }
       }

@@ -132,7 +132,10 @@ class TsdfMap {
   // voxels with |d| < voxel / 2: sub-voxel points, one per crossed voxel edge). Pairs whose
   // distances differ by more than 3 voxels are skipped: no single view gives such a jump unless
   // the ray meets the surface at more than ~70 degrees, so it marks views that disagree (+trunc
-  // next to -trunc). Points only (no colours); order as in ObservedVoxels, then by axis x, y, z.
+  // next to -trunc). Each point comes with the outward unit normal of the distance field there
+  // (towards positive distance: the difference across the crossed edge and, along the other two
+  // axes, the mean of the two voxels' central or one-sided differences; zero where the gradient
+  // vanishes). No colours; order as in ObservedVoxels, then by axis x, y, z.
   PointCloud ExtractSurface() const;
 
   const TsdfConfig& config() const { return config_; }

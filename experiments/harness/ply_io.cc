@@ -14,7 +14,9 @@ namespace nbv::harness {
 void WritePly(const std::string& path, const PointCloud& cloud) {
   const bool has_color = !cloud.colors.empty();
   const bool has_fruit = !cloud.is_fruit.empty();
+  const bool has_normals = !cloud.normals.empty();
   NBV_CHECK(!has_color || cloud.colors.size() == cloud.size());
+  NBV_CHECK(!has_normals || cloud.normals.size() == cloud.size());
   NBV_CHECK(!has_fruit || cloud.is_fruit.size() == cloud.size());
   const std::string temporary = TemporaryPathFor(path);
   {
@@ -23,6 +25,7 @@ void WritePly(const std::string& path, const PointCloud& cloud) {
     out << "ply\nformat binary_little_endian 1.0\ncomment nbvsc point cloud, world frame, metres\n"
         << "element vertex " << cloud.size() << "\n"
         << "property float x\nproperty float y\nproperty float z\n";
+    if (has_normals) out << "property float nx\nproperty float ny\nproperty float nz\n";
     if (has_color) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
     if (has_fruit) out << "property uchar fruit\n";
     out << "end_header\n";
@@ -31,6 +34,12 @@ void WritePly(const std::string& path, const PointCloud& cloud) {
                             static_cast<float>(cloud.points[i].y()),
                             static_cast<float>(cloud.points[i].z())};
       out.write(reinterpret_cast<const char*>(xyz), sizeof(xyz));
+      if (has_normals) {
+        const float n[3] = {static_cast<float>(cloud.normals[i].x()),
+                            static_cast<float>(cloud.normals[i].y()),
+                            static_cast<float>(cloud.normals[i].z())};
+        out.write(reinterpret_cast<const char*>(n), sizeof(n));
+      }
       if (has_color) out.write(reinterpret_cast<const char*>(cloud.colors[i].data()), 3);
       if (has_fruit) out.write(reinterpret_cast<const char*>(&cloud.is_fruit[i]), 1);
     }
@@ -44,13 +53,14 @@ PointCloud ReadPly(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open");
   std::string line;
   size_t count = 0;
-  bool has_color = false, has_fruit = false;
+  bool has_color = false, has_fruit = false, has_normals = false;
   while (std::getline(in, line) && line != "end_header") {
     std::istringstream words(line);
     std::string a, b, c;
     words >> a >> b >> c;
     if (a == "element" && b == "vertex") count = std::stoul(c);
     if (a == "property" && c == "red") has_color = true;
+    if (a == "property" && c == "nx") has_normals = true;
     if (a == "property" && c == "fruit") has_fruit = true;
   }
   PointCloud cloud;
@@ -58,6 +68,11 @@ PointCloud ReadPly(const std::string& path) {
     float xyz[3];
     in.read(reinterpret_cast<char*>(xyz), sizeof(xyz));
     cloud.points.emplace_back(xyz[0], xyz[1], xyz[2]);
+    if (has_normals) {
+      float n[3];
+      in.read(reinterpret_cast<char*>(n), sizeof(n));
+      cloud.normals.emplace_back(n[0], n[1], n[2]);
+    }
     if (has_color) {
       Eigen::Matrix<std::uint8_t, 3, 1> rgb;
       in.read(reinterpret_cast<char*>(rgb.data()), 3);

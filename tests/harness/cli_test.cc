@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -137,7 +138,12 @@ TEST(CliTest, ReconstructWritesAViewRowPerViewAndAFruitRowPerFruit) {
   ASSERT_EQ(fruits.size(), 15u) << "header + the 14 fruits of scenario 1";
   for (const auto& line : views) EXPECT_EQ(line.find("nan"), std::string::npos) << line;
   for (const auto& line : fruits) EXPECT_EQ(line.find("nan"), std::string::npos) << line;
-  EXPECT_GT(ReadPly(dir + "/tsdf_surface.ply").size(), 100u) << "the views see fruit";
+  const PointCloud surface = ReadPly(dir + "/tsdf_surface.ply");
+  EXPECT_GT(surface.size(), 100u) << "the views see fruit";
+  ASSERT_EQ(surface.normals.size(), surface.size()) << "the surface PLY carries nx ny nz";
+  for (const Eigen::Vector3d& n : surface.normals) {
+    EXPECT_TRUE(n.isZero(0.0) || std::abs(n.norm() - 1.0) < 1e-6) << "normal " << n.transpose();
+  }
   EXPECT_NE(run.out.find("final: "), std::string::npos) << run.out;
 }
 

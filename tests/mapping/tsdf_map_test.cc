@@ -160,6 +160,29 @@ TEST(TsdfMapSphereTest, SurfacePointsLieOnTheSphere) {
   EXPECT_LT(mean_error, 0.5e-3) << "interpolated zero crossings should be sub-voxel accurate";
 }
 
+TEST(TsdfMapSphereTest, SurfaceNormalsPointOutwardAlongTheRadius) {
+  const PointCloud surface_W = SphereMap(kCenter_W, OriginsAround(kCenter_W)).ExtractSurface();
+  ASSERT_EQ(surface_W.normals.size(), surface_W.size()) << "one normal per surface point";
+  double max_angle = 0.0;
+  double sum_angle = 0.0;
+  for (size_t i = 0; i < surface_W.size(); ++i) {
+    const Eigen::Vector3d& n = surface_W.normals[i];
+    ASSERT_NEAR(n.norm(), 1.0, 1e-9)
+        << "normal " << i << " is not a unit vector: " << n.transpose();
+    const Eigen::Vector3d radial = (surface_W.points[i] - kCenter_W).normalized();
+    const double angle = std::acos(std::clamp(n.dot(radial), -1.0, 1.0));
+    max_angle = std::max(max_angle, angle);
+    sum_angle += angle;
+    EXPECT_LT(angle, 12.0 * kPi / 180.0)
+        << "normal at " << surface_W.points[i].transpose() << " is " << angle * 180.0 / kPi
+        << " degrees off the outward radius";
+  }
+  const double mean_angle = sum_angle / static_cast<double>(surface_W.size());
+  RecordProperty("max_angle_deg", std::to_string(max_angle * 180.0 / kPi));  // 7.6 when written
+  EXPECT_LT(mean_angle, 5.0 * kPi / 180.0)
+      << "the distance-field gradient should follow the radius";
+}
+
 TEST(TsdfMapSphereTest, MultiViewSurfaceCoversEveryDirection) {
   const PointCloud surface_W = SphereMap(kCenter_W, OriginsAround(kCenter_W)).ExtractSurface();
   // Points within 30 degrees of each of the 14 view directions.
