@@ -88,7 +88,7 @@ ShapeTracker::UpdateSummary ShapeTracker::UpdateActive(const PointCloud& surface
 
   // 1. Clusters, in EuclideanClusters' order.
   const std::vector<std::vector<int>> clusters =
-      EuclideanClusters(surface_W.points, config_.clustering);
+      EuclideanClusters(surface_W.points, config_.clustering, surface_W.normals);
   const int num_clusters = static_cast<int>(clusters.size());
   summary.clusters = num_clusters;
   std::vector<TrackedShape> next(clusters.size());

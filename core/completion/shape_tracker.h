@@ -103,10 +103,11 @@ class ShapeTracker {
     int non_finite_points = 0;  // input points ignored
   };
 
-  // One update on the TSDF surface cloud (only surface_W.points is used), at the trial's plan
+  // One update on the TSDF surface cloud (surface_W.points, and surface_W.normals when
+  // clustering.max_normal_angle_rad > 0: then one per point is required), at the trial's plan
   // length so far. In this order:
-  // 1. Euclidean clustering of the points; shapes() is rebuilt from these clusters (shapes whose
-  //    cluster is gone are dropped).
+  // 1. Euclidean clustering of the points (EuclideanClusters); shapes() is rebuilt from these
+  //    clusters (shapes whose cluster is gone are dropped).
   // 2. Association: the distance of a new cluster to a previous shape is the smaller of
   //    ||centroid_new - centroid_old|| and, when the old shape has a fit, ||centroid_new -
   //    centre_fit||. Pairs within association_distance_m are matched one-to-one, greedily by

@@ -79,6 +79,66 @@ TEST(EuclideanClustersTest, SpheresWhoseClosestPointsAre8MmApartMerge) {
   EXPECT_EQ(clusters[0].size(), static_cast<size_t>(2 * n));
 }
 
+// Outward normals of FacingSpheres(gap_m, samples_each): radial, from each sphere's centre.
+std::vector<Eigen::Vector3d> FacingSpheresNormals(double gap_m, int samples_each) {
+  const double r = 0.03;
+  const Eigen::Vector3d base(0.4, -0.2, 0.9);
+  const auto points = FacingSpheres(gap_m, samples_each);
+  std::vector<Eigen::Vector3d> normals;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d center =
+        i < static_cast<size_t>(samples_each) ? base : base + Eigen::Vector3d(2 * r + gap_m, 0, 0);
+    normals.push_back((points[i] - center).normalized());
+  }
+  return normals;
+}
+
+TEST(EuclideanClustersTest, NormalRuleSplitsSpheresFacingEachOther6MmApart) {
+  const int n = 1500;
+  const auto points = FacingSpheres(0.006, n);
+  const auto normals = FacingSpheresNormals(0.006, n);
+  ASSERT_EQ(EuclideanClusters(points, ClusteringConfig{}).size(), 1u)
+      << "without the normal rule a 6 mm gap is bridged";
+  ClusteringConfig config;
+  config.max_normal_angle_rad = M_PI / 4;
+  const auto clusters = EuclideanClusters(points, config, normals);
+  ASSERT_EQ(clusters.size(), 2u) << "facing surfaces have normals ~180 degrees apart: no link";
+  EXPECT_EQ(clusters[0].size(), static_cast<size_t>(n)) << "each sphere stays whole";
+  EXPECT_EQ(clusters[1].size(), static_cast<size_t>(n));
+  EXPECT_EQ(clusters[1].front(), n);
+}
+
+TEST(EuclideanClustersTest, NormalRuleAtPiIsPlainEuclideanClustering) {
+  const int n = 1500;
+  const auto points = FacingSpheres(0.006, n);
+  ClusteringConfig config;
+  config.max_normal_angle_rad = M_PI;
+  EXPECT_EQ(EuclideanClusters(points, config, FacingSpheresNormals(0.006, n)),
+            EuclideanClusters(points, ClusteringConfig{}))
+      << "every pair of unit normals lies within pi";
+}
+
+TEST(EuclideanClustersTest, NormalRuleLeavesPointsWithZeroNormalsUnlinked) {
+  const auto points = Chain(Eigen::Vector3d(0, 0, 0), 60);
+  std::vector<Eigen::Vector3d> normals(points.size(), Eigen::Vector3d::UnitZ());
+  ClusteringConfig config;
+  config.min_points = 1;
+  config.max_normal_angle_rad = M_PI / 4;
+  ASSERT_EQ(EuclideanClusters(points, config, normals).size(), 1u) << "parallel normals link";
+  normals[30] = Eigen::Vector3d::Zero();  // 2 mm steps: 29 and 31 are 4 mm apart and still link
+  const auto clusters = EuclideanClusters(points, config, normals);
+  ASSERT_EQ(clusters.size(), 2u) << "the point without a normal forms a cluster of its own";
+  EXPECT_EQ(clusters[0].size(), 59u);
+  EXPECT_EQ(clusters[1], std::vector<int>{30});
+}
+
+TEST(EuclideanClustersDeathTest, NormalRuleNeedsOneNormalPerPoint) {
+  ClusteringConfig config;
+  config.max_normal_angle_rad = M_PI / 4;
+  EXPECT_DEATH(EuclideanClusters(Chain(Eigen::Vector3d::Zero(), 10), config, {}),
+               "needs one normal per point");
+}
+
 TEST(EuclideanClustersTest, DropsClustersOutsideTheSizeRangeAndKeepsItsBounds) {
   ClusteringConfig config;
   config.min_points = 50;
@@ -143,6 +203,19 @@ TEST(ClusteringConfigTest, LoadsFromYamlAndRejectsMinAboveMax) {
     FAIL() << "min_points > max_points must be rejected";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("max_points"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ClusteringConfigTest, NormalAngleIsOffByDefaultAndLimitedToPi) {
+  EXPECT_EQ(ClusteringConfig{}.max_normal_angle_rad, 0.0) << "SPEC 4.1: plain Euclidean";
+  EXPECT_EQ(config::LoadYamlString<ClusteringConfig>("max_normal_angle_rad: 0.785\n", "c.yaml")
+                .max_normal_angle_rad,
+            0.785);
+  try {
+    config::LoadYamlString<ClusteringConfig>("max_normal_angle_rad: 3.5\n", "c.yaml");
+    FAIL() << "an angle above pi must be rejected";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_normal_angle_rad"), std::string::npos) << e.what();
   }
 }
 
