@@ -287,7 +287,9 @@ FitResult FitSuperellipsoid(const std::vector<Eigen::Vector3d>& points_W,
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  options.linear_solver_type = ceres::DENSE_QR;
+  options.linear_solver_type = config.linear_solver == LinearSolver::kDenseQr
+                                   ? ceres::DENSE_QR
+                                   : ceres::DENSE_NORMAL_CHOLESKY;
   options.max_num_iterations = config.max_iterations;
   if (!config.projected_line_search) options.max_num_line_search_step_size_iterations = 0;
   options.num_threads = 1;
@@ -300,6 +302,9 @@ FitResult FitSuperellipsoid(const std::vector<Eigen::Vector3d>& points_W,
   // Ceres' iteration count: summary.iterations also holds the evaluation at the start.
   result.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
   result.line_search_steps = summary.num_line_search_steps;
+  result.linear_solver = summary.linear_solver_type_used == ceres::DENSE_QR
+                             ? LinearSolver::kDenseQr
+                             : LinearSolver::kDenseNormalCholesky;
   const bool finite = AllFinite(shape, kShapeSize) && AllFinite(t, 3) && AllFinite(q, 4) &&
                       std::isfinite(summary.final_cost);
   if (!finite) {

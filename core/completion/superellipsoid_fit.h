@@ -10,6 +10,9 @@
 
 namespace nbv::completion {
 
+// The linear solver of each Levenberg-Marquardt step (see FitConfig::linear_solver).
+enum class LinearSolver { kDenseNormalCholesky, kDenseQr };
+
 // Superellipsoid fit of one fruit cluster (SPEC section 4.4; baseline: Marangoz et al. 2022).
 struct FitConfig {
   int max_iterations = 100;
@@ -35,6 +38,12 @@ struct FitConfig {
   // such fits to 1191 ml instead of 744 ml and 1398 ml instead of 249 ml, which moved mean
   // volume accuracy by 12-27 points. Off is for speed studies, not for baseline comparisons.
   bool projected_line_search = true;
+  // dense_normal_cholesky (the default) solves each step's normal equations, as the baseline
+  // did: it left Ceres' default, SPARSE_NORMAL_CHOLESKY wherever Ceres is built with a sparse
+  // library (ROS's is). dense_qr factors the Jacobian itself: better conditioned, and ~40 % slower
+  // on these 11-parameter fits (1.84 against 1.33 ms for a cold 1521-point fit); the ring's fits
+  // are the same to the printed digits either way.
+  LinearSolver linear_solver = LinearSolver::kDenseNormalCholesky;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -49,6 +58,9 @@ struct FitConfig {
     a->Visit("exponent_max", &exponent_max, config::Range::Closed(0.1, 2.0));
     a->Require(exponent_min <= exponent_max, "exponent_max", "must be >= exponent_min");
     a->Visit("projected_line_search", &projected_line_search);
+    a->VisitEnum("linear_solver", &linear_solver,
+                 {{"dense_normal_cholesky", LinearSolver::kDenseNormalCholesky},
+                  {"dense_qr", LinearSolver::kDenseQr}});
   }
 };
 
@@ -71,6 +83,7 @@ struct FitResult {
   Superellipsoid shape;
   int iterations = 0;         // Levenberg-Marquardt iterations (accepted and rejected steps)
   int line_search_steps = 0;  // steps of Ceres' projected line search (0 when it is off)
+  LinearSolver linear_solver = LinearSolver::kDenseNormalCholesky;  // the one Ceres used
   // Ceres' cost 1/2 * sum of squared residuals, priors included; 0 when no fit ran.
   double final_cost = 0.0;
 };

@@ -368,12 +368,14 @@ TEST(ShapeTrackerTest, NaNPointsAreIgnored) {
 
 TEST(ShapeCompletionConfigTest, NestedYamlLoadsAndRoundTrips) {
   const auto config = config::LoadYamlString<ShapeCompletionConfig>(
-      "clustering: {min_points: 20}\nmissing: {num_samples: 300}\nfit: {max_iterations: 50}\n"
-      "active_set_size: 5\n");
+      "clustering: {min_points: 20, max_normal_angle_rad: 0.785}\nmissing: {num_samples: 300}\n"
+      "fit: {max_iterations: 50, linear_solver: dense_qr}\nactive_set_size: 5\n");
   EXPECT_EQ(config.clustering.min_points, 20);
   EXPECT_EQ(config.clustering.max_points, 10000) << "absent keys keep their defaults";
   EXPECT_EQ(config.missing.num_samples, 300);
   EXPECT_EQ(config.fit.max_iterations, 50);
+  EXPECT_EQ(config.fit.linear_solver, LinearSolver::kDenseQr);
+  EXPECT_EQ(config.clustering.max_normal_angle_rad, 0.785);
   EXPECT_EQ(config.active_set_size, 5);
   const auto again = config::LoadYamlString<ShapeCompletionConfig>(config::ToYaml(config));
   EXPECT_EQ(config::ToYaml(again), config::ToYaml(config));

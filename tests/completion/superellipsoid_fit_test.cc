@@ -114,6 +114,29 @@ TEST(SuperellipsoidFitTest, ProjectedLineSearchReachesTheSameShapeOnAPartialView
   EXPECT_LT((clamped.shape.center_W() - searched.shape.center_W()).norm(), 5e-4);
 }
 
+TEST(SuperellipsoidFitTest, DenseQrAndNormalCholeskyReachTheSameShapeOnAPartialView) {
+  // The linear solver of the steps (normal equations by default, as the baseline's Ceres default)
+  // must not change the fit of the acceptance case: 0.1 % in volume and 0.1 mm in centre.
+  const Superellipsoid truth = Truth();
+  Rng rng(9);
+  const Eigen::Vector3d view = ViewDirection();
+  const auto points = NoisySurface(truth, 2000, 0.001, rng, &view);
+  const Eigen::Vector3d estimate = truth.center_W() + 0.01 * view;
+  FitConfig qr;
+  qr.linear_solver = LinearSolver::kDenseQr;
+  const FitResult by_qr = FitSuperellipsoid(points, estimate, qr);
+  const FitResult by_cholesky = FitSuperellipsoid(points, estimate, FitConfig{});
+  ASSERT_EQ(by_qr.outcome, FitOutcome::kConverged) << by_qr.message;
+  ASSERT_EQ(by_cholesky.outcome, FitOutcome::kConverged) << by_cholesky.message;
+  EXPECT_EQ(by_qr.linear_solver, LinearSolver::kDenseQr) << "Ceres must have used dense QR";
+  EXPECT_EQ(by_cholesky.linear_solver, LinearSolver::kDenseNormalCholesky)
+      << "the default solves the normal equations";
+  EXPECT_NEAR(by_qr.shape.Volume() / by_cholesky.shape.Volume(), 1.0, 0.001)
+      << "dense QR " << by_qr.shape.Volume() << " m^3, normal Cholesky "
+      << by_cholesky.shape.Volume() << " m^3";
+  EXPECT_LT((by_qr.shape.center_W() - by_cholesky.shape.center_W()).norm(), 1e-4);
+}
+
 // Unit outward normal of `s` at p_W, from the gradient of F by central differences.
 Eigen::Vector3d SurfaceNormal(const Superellipsoid& s, const Eigen::Vector3d& p_W) {
   Eigen::Vector3d gradient;
