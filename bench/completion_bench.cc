@@ -134,13 +134,17 @@ void BM_RadialResiduals(benchmark::State& state) {
 }
 BENCHMARK(BM_RadialResiduals)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-// One ShapeTracker update of all fourteen fruits after a first one (ten active, warm fits).
+// One ShapeTracker update of all fourteen fruits after a first one on the same cloud (ten
+// active): state.range(0) = 0 refits them (warm, reuse_unchanged_fits off), 1 keeps their
+// converged fits, as for clusters a view did not touch.
 void BM_ShapeTrackerUpdate(benchmark::State& state) {
   std::vector<Superellipsoid> truth;
   nbv::PointCloud cloud;
   cloud.points = All(FourteenFruits(&truth));
   double plan_length_s = 0.0;
-  completion::ShapeTracker tracker{completion::ShapeCompletionConfig{}};
+  completion::ShapeCompletionConfig config;
+  config.reuse_unchanged_fits = state.range(0) != 0;
+  completion::ShapeTracker tracker{config};
   tracker.Update(cloud, plan_length_s);
   for (auto _ : state) {
     plan_length_s += 1.0;
@@ -148,7 +152,7 @@ void BM_ShapeTrackerUpdate(benchmark::State& state) {
   }
   state.counters["points"] = static_cast<double>(cloud.points.size());
 }
-BENCHMARK(BM_ShapeTrackerUpdate)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShapeTrackerUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -141,6 +141,7 @@ ShapeTracker::UpdateSummary ShapeTracker::UpdateActive(const PointCloud& surface
     shape.fit_points = old.fit_points;
     shape.last_fit_plan_length_s = old.last_fit_plan_length_s;
     shape.fits = old.fits;
+    shape.fit_on_latest_points = old.fit_on_latest_points && old.points_W == shape.points_W;
   }
 
   // 3. Sets: the smallest clusters are active.
@@ -182,6 +183,12 @@ void ShapeTracker::RefitInactive(UpdateSummary* summary) {
 }
 
 void ShapeTracker::Fit(TrackedShape* shape, UpdateSummary* summary) const {
+  if (config_.reuse_unchanged_fits && shape->fit_on_latest_points && shape->has_fit &&
+      shape->outcome == FitOutcome::kConverged) {
+    shape->fitted_this_update = true;
+    ++summary->reused_fits;
+    return;
+  }
   const std::vector<Eigen::Vector3d> normals =
       EstimateNormals(shape->points_W, config_.normal_radius_m);
   shape->center_estimate_W = EstimateCenter(shape->points_W, normals, config_.center_lambda);
@@ -200,6 +207,7 @@ void ShapeTracker::Fit(TrackedShape* shape, UpdateSummary* summary) const {
   shape->last_fit_plan_length_s = last_plan_length_s_;
   ++shape->fits;
   shape->fitted_this_update = true;
+  shape->fit_on_latest_points = true;
   ++summary->fitted;
   if (!shape->active) ++summary->refit_inactive;
   if (!shape->has_fit) ++summary->failed_fits;

@@ -35,6 +35,13 @@ struct ShapeCompletionConfig {
   // fit's cost is linear in the points and a 1000-3000 point TSDF cluster is oversampled for 12
   // parameters; normals, centre estimate and missing surfaces always use every point.
   int max_fit_points = 0;
+  // A shape whose cluster is point for point the one of its last fit, and whose last fit
+  // converged, keeps that fit instead of being refitted: normals, centre estimate and prior are
+  // functions of the points, and a warm start from a converged optimum of the same cost returns
+  // it to within Ceres' tolerances. Most clusters are untouched by a given view (a view updates
+  // the TSDF only where it sees fruit), so this skips most of the fitting work. false refits every
+  // due shape, whatever changed.
+  bool reuse_unchanged_fits = true;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -47,6 +54,7 @@ struct ShapeCompletionConfig {
     a->Visit("inactive_refit_interval_s", &inactive_refit_interval_s, config::Range::NonNegative());
     a->Visit("association_distance_m", &association_distance_m, config::Range::NonNegative());
     a->Visit("max_fit_points", &max_fit_points, config::Range::NonNegative());
+    a->Visit("reuse_unchanged_fits", &reuse_unchanged_fits);
     a->Require(max_fit_points == 0 || max_fit_points >= 10, "max_fit_points",
                "must be 0 (all points) or at least 10");
   }
@@ -78,6 +86,8 @@ struct TrackedShape {
   double last_fit_plan_length_s = 0.0;
   int fits = 0;                     // fit attempts for this id over all updates
   bool fitted_this_update = false;  // the fit fields above are from the latest update
+  // The latest points are exactly (same points, same order) those of the latest fit attempt.
+  bool fit_on_latest_points = false;
 
   // Active shapes with a fit: the missing surface against the latest points. Otherwise empty,
   // with enters_planning false.
@@ -98,6 +108,7 @@ class ShapeTracker {
     int fitted = 0;             // fits run in this update, active and inactive
     int refit_inactive = 0;     // of those, for inactive shapes
     int failed_fits = 0;        // fits of this update without a usable solution
+    int reused_fits = 0;        // due shapes that kept their converged fit (unchanged cluster)
     int entering_planning = 0;  // active shapes whose missing surface enters planning
     int new_ids = 0;            // clusters that could not be associated with a previous shape
     int non_finite_points = 0;  // input points ignored
@@ -118,7 +129,9 @@ class ShapeTracker {
   //    is at least inactive_refit_interval_s of plan length old; the others keep their previous
   //    fit (with the new points). A fit estimates normals and the centre on the new points and
   //    warm-starts from the previous fit of the same id when there is one. A failed fit is
-  //    recorded in the shape's outcome and message.
+  //    recorded in the shape's outcome and message. With reuse_unchanged_fits, a due shape whose
+  //    points are exactly those of its last fit, which converged, keeps it (reused_fits; its
+  //    fits count and last fit time stay).
   // 5. Missing surfaces of the active shapes with a fit.
   // plan_length_s must be finite and not less than in the previous update.
   // Update is UpdateActive followed by RefitInactive; the two are separate so that callers can

@@ -289,6 +289,65 @@ TEST(ShapeTrackerTest, WarmStartFromThePreviousFitNeedsFewerIterations) {
       << "both starts reach the same minimum";
 }
 
+TEST(ShapeTrackerTest, UnchangedClustersKeepTheirConvergedFits) {
+  // Three fruits; in the second update only the last one has new points (a view that saw only
+  // it). The other two are point for point the clusters of their converged fits: kept, not refit.
+  Rng rng(23);
+  std::vector<std::vector<Eigen::Vector3d>> seen;
+  for (int k = 0; k < 3; ++k) seen.push_back(SeenSurface(Fruit(GridCenter(k)), 300, rng));
+  PointCloud first, second;
+  for (int k = 0; k < 3; ++k) Append(seen[k], &first);
+  Append(seen[0], &second);
+  Append(seen[1], &second);
+  Append(SeenSurface(Fruit(GridCenter(2)), 300, rng), &second);
+
+  ShapeTracker tracker({});
+  const auto summary1 = tracker.Update(first, 0.0);
+  ASSERT_EQ(summary1.fitted, 3);
+  ASSERT_EQ(summary1.reused_fits, 0) << "nothing to reuse in the first update";
+  const std::vector<TrackedShape> before = tracker.shapes();
+  for (const TrackedShape& t : before) ASSERT_EQ(t.outcome, FitOutcome::kConverged) << t.id;
+
+  const auto summary2 = tracker.Update(second, 1.0);
+  EXPECT_EQ(summary2.reused_fits, 2) << "fruits 0 and 1 did not change";
+  EXPECT_EQ(summary2.fitted, 1) << "only fruit 2 is refit";
+  ASSERT_EQ(tracker.shapes().size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    const TrackedShape& t = tracker.shapes()[k];
+    ASSERT_EQ(t.id, before[k].id);
+    EXPECT_TRUE(t.fitted_this_update) << "id " << t.id << ": its fit holds for the latest points";
+    EXPECT_EQ(t.fits, k < 2 ? 1 : 2) << "id " << t.id;
+    if (k < 2) {
+      EXPECT_EQ(t.shape.T_W_S.matrix(), before[k].shape.T_W_S.matrix()) << "id " << t.id;
+      EXPECT_EQ(t.shape.semi_axes_m, before[k].shape.semi_axes_m) << "id " << t.id;
+      EXPECT_EQ(t.last_fit_plan_length_s, 0.0) << "the kept fit is the one made at 0 s";
+      EXPECT_FALSE(t.missing.missing_points_W.empty()) << "active: the missing surface is there";
+    }
+  }
+}
+
+TEST(ShapeTrackerTest, RefittingAnUnchangedClusterReturnsItsConvergedFit) {
+  // What reuse_unchanged_fits relies on: refitting the same points from the converged fit (the
+  // warm start) lands on that fit again, to well below anything a metric resolves.
+  Rng rng(24);
+  PointCloud cloud;
+  for (int k = 0; k < 3; ++k) Append(SeenSurface(Fruit(GridCenter(k)), 300, rng), &cloud);
+  ShapeCompletionConfig config;
+  config.reuse_unchanged_fits = false;
+  ShapeTracker tracker(config);
+  tracker.Update(cloud, 0.0);
+  const std::vector<TrackedShape> before = tracker.shapes();
+  const auto summary = tracker.Update(cloud, 1.0);
+  EXPECT_EQ(summary.reused_fits, 0) << "reuse is off";
+  EXPECT_EQ(summary.fitted, 3) << "every active shape is refit";
+  for (size_t k = 0; k < before.size(); ++k) {
+    const TrackedShape& t = tracker.shapes()[k];
+    ASSERT_EQ(t.outcome, FitOutcome::kConverged) << t.fit_message;
+    EXPECT_NEAR(t.shape.Volume() / before[k].shape.Volume(), 1.0, 1e-4) << "id " << t.id;
+    EXPECT_LT((t.shape.center_W() - before[k].shape.center_W()).norm(), 1e-5) << "id " << t.id;
+  }
+}
+
 TEST(ShapeTrackerTest, SameInputsGiveIdenticalShapes) {
   std::vector<PointCloud> clouds(2);
   Rng rng(17);
