@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -91,21 +92,32 @@ TEST(SuperellipsoidFitTest, PartialNoisyViewRecoversVolumeAndCentre) {
   }
 }
 
+// The acceptance case (half the surface, 1 mm noise, centre estimate 1 cm toward the camera),
+// fitted with `variant` and with the default config; both must converge.
+struct VariantAndDefault {
+  FitResult variant;
+  FitResult by_default;
+};
+VariantAndDefault FitPartialViewBothWays(std::uint64_t seed, const FitConfig& variant) {
+  const Superellipsoid truth = Truth();
+  Rng rng(seed);
+  const Eigen::Vector3d view = ViewDirection();
+  const auto points = NoisySurface(truth, 2000, 0.001, rng, &view);
+  const Eigen::Vector3d estimate = truth.center_W() + 0.01 * view;
+  VariantAndDefault fits{FitSuperellipsoid(points, estimate, variant),
+                         FitSuperellipsoid(points, estimate, FitConfig{})};
+  EXPECT_EQ(fits.variant.outcome, FitOutcome::kConverged) << fits.variant.message;
+  EXPECT_EQ(fits.by_default.outcome, FitOutcome::kConverged) << fits.by_default.message;
+  return fits;
+}
+
 TEST(SuperellipsoidFitTest, ProjectedLineSearchReachesTheSameShapeOnAPartialView) {
   // Switching Ceres' projected line search off (clamped steps; on by default, as the baseline
   // ran it) must not change the fit of the acceptance case: the two shapes agree to 0.5 % in
   // volume and 0.5 mm in centre.
-  const Superellipsoid truth = Truth();
-  Rng rng(8);
-  const Eigen::Vector3d view = ViewDirection();
-  const auto points = NoisySurface(truth, 2000, 0.001, rng, &view);
-  const Eigen::Vector3d estimate = truth.center_W() + 0.01 * view;
   FitConfig clamped_steps;
   clamped_steps.projected_line_search = false;
-  const FitResult clamped = FitSuperellipsoid(points, estimate, clamped_steps);
-  const FitResult searched = FitSuperellipsoid(points, estimate, FitConfig{});
-  ASSERT_EQ(clamped.outcome, FitOutcome::kConverged) << clamped.message;
-  ASSERT_EQ(searched.outcome, FitOutcome::kConverged) << searched.message;
+  const auto [clamped, searched] = FitPartialViewBothWays(8, clamped_steps);
   EXPECT_GT(searched.line_search_steps, 0) << "the default runs Ceres' projected line search";
   EXPECT_EQ(clamped.line_search_steps, 0) << "projected_line_search = false turns it off";
   EXPECT_NEAR(clamped.shape.Volume() / searched.shape.Volume(), 1.0, 0.005)
@@ -117,17 +129,9 @@ TEST(SuperellipsoidFitTest, ProjectedLineSearchReachesTheSameShapeOnAPartialView
 TEST(SuperellipsoidFitTest, DenseQrAndNormalCholeskyReachTheSameShapeOnAPartialView) {
   // The linear solver of the steps (normal equations by default, as the baseline's Ceres default)
   // must not change the fit of the acceptance case: 0.1 % in volume and 0.1 mm in centre.
-  const Superellipsoid truth = Truth();
-  Rng rng(9);
-  const Eigen::Vector3d view = ViewDirection();
-  const auto points = NoisySurface(truth, 2000, 0.001, rng, &view);
-  const Eigen::Vector3d estimate = truth.center_W() + 0.01 * view;
   FitConfig qr;
   qr.linear_solver = LinearSolver::kDenseQr;
-  const FitResult by_qr = FitSuperellipsoid(points, estimate, qr);
-  const FitResult by_cholesky = FitSuperellipsoid(points, estimate, FitConfig{});
-  ASSERT_EQ(by_qr.outcome, FitOutcome::kConverged) << by_qr.message;
-  ASSERT_EQ(by_cholesky.outcome, FitOutcome::kConverged) << by_cholesky.message;
+  const auto [by_qr, by_cholesky] = FitPartialViewBothWays(9, qr);
   EXPECT_EQ(by_qr.linear_solver, LinearSolver::kDenseQr) << "Ceres must have used dense QR";
   EXPECT_EQ(by_cholesky.linear_solver, LinearSolver::kDenseNormalCholesky)
       << "the default solves the normal equations";
