@@ -35,13 +35,18 @@ struct ShapeCompletionConfig {
   // fit's cost is linear in the points and a 1000-3000 point TSDF cluster is oversampled for 12
   // parameters; normals, centre estimate and missing surfaces always use every point.
   int max_fit_points = 0;
-  // A shape whose cluster is point for point the one of its last fit, and whose last fit
-  // converged, keeps that fit instead of being refitted: normals, centre estimate and prior are
-  // functions of the points, and a warm start from a converged optimum of the same cost returns
-  // it to within Ceres' tolerances. Most clusters are untouched by a given view (a view updates
-  // the TSDF only where it sees fruit), so this skips most of the fitting work. false refits every
-  // due shape, whatever changed.
-  bool reuse_unchanged_fits = true;
+  // true: a shape whose cluster is point for point the one of its last fit, and whose last fit
+  // converged, keeps that fit instead of being refitted. Normals, centre estimate and prior are
+  // functions of the points, and most clusters are untouched by a given view (a view updates the
+  // TSDF only where it sees fruit), so this skips most of the fitting work (ring: active-set
+  // completion 36 -> 21-23 ms median). But Ceres' "converged" is a small relative cost change,
+  // not a stationary point: a warm refit of the same points usually runs more than 3 iterations
+  // and moves on. Well-posed fits barely move (< 0.2 % in volume), ill-posed ones (merged
+  // clusters) creep from view to view: in scenario 1's RVP+VPD trial, whose views do not depend
+  // on fits, keeping fits turned one merged fit's 744 ml into 1094 ml and the trial's mean volume
+  // accuracy from 69.1 % into 59.4 %. So the default, false, refits every due shape as SPEC 4.4
+  // says; true is for speed studies.
+  bool reuse_unchanged_fits = false;
 
   template <typename Archive>
   void Serialize(Archive* a) {

@@ -301,7 +301,9 @@ TEST(ShapeTrackerTest, UnchangedClustersKeepTheirConvergedFits) {
   Append(seen[1], &second);
   Append(SeenSurface(Fruit(GridCenter(2)), 300, rng), &second);
 
-  ShapeTracker tracker({});
+  ShapeCompletionConfig config;
+  config.reuse_unchanged_fits = true;  // off by default
+  ShapeTracker tracker(config);
   const auto summary1 = tracker.Update(first, 0.0);
   ASSERT_EQ(summary1.fitted, 3);
   ASSERT_EQ(summary1.reused_fits, 0) << "nothing to reuse in the first update";
@@ -327,18 +329,17 @@ TEST(ShapeTrackerTest, UnchangedClustersKeepTheirConvergedFits) {
 }
 
 TEST(ShapeTrackerTest, RefittingAnUnchangedClusterReturnsItsConvergedFit) {
-  // What reuse_unchanged_fits relies on: refitting the same points from the converged fit (the
-  // warm start) lands on that fit again, to well below anything a metric resolves.
+  // The default: unchanged clusters are refit too (SPEC 4.4), and for well-posed fits the refit
+  // from the converged fit (the warm start) lands on it again, to well below anything a metric
+  // resolves, which is what makes reuse_unchanged_fits a fair speed option for such fits.
   Rng rng(24);
   PointCloud cloud;
   for (int k = 0; k < 3; ++k) Append(SeenSurface(Fruit(GridCenter(k)), 300, rng), &cloud);
-  ShapeCompletionConfig config;
-  config.reuse_unchanged_fits = false;
-  ShapeTracker tracker(config);
+  ShapeTracker tracker({});
   tracker.Update(cloud, 0.0);
   const std::vector<TrackedShape> before = tracker.shapes();
   const auto summary = tracker.Update(cloud, 1.0);
-  EXPECT_EQ(summary.reused_fits, 0) << "reuse is off";
+  EXPECT_EQ(summary.reused_fits, 0) << "reuse is off by default";
   EXPECT_EQ(summary.fitted, 3) << "every active shape is refit";
   for (size_t k = 0; k < before.size(); ++k) {
     const TrackedShape& t = tracker.shapes()[k];
