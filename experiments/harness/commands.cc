@@ -307,7 +307,7 @@ const char* kReconstructHelp =
     "DIR:\n"
     "  views.csv            one row per view: detected fruits, volume accuracy, Chamfer, timings\n"
     "  fruits.csv           the final state per ground-truth fruit\n"
-    "  tsdf_surface.ply     the TSDF fruit surface cloud\n"
+    "  tsdf_surface.ply     the TSDF fruit surface cloud, with outward normals\n"
     "  superellipsoids.ply  the fitted superellipsoids, sampled\n"
     "Options:\n"
     "  --scenario FILE   scenario YAML\n"
