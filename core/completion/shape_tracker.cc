@@ -189,9 +189,14 @@ void ShapeTracker::Fit(TrackedShape* shape, UpdateSummary* summary) const {
     ++summary->reused_fits;
     return;
   }
-  const std::vector<Eigen::Vector3d> normals =
-      EstimateNormals(shape->points_W, config_.normal_radius_m);
-  shape->center_estimate_W = EstimateCenter(shape->points_W, normals, config_.center_lambda);
+  // Normals and the centre estimate are functions of the points alone: a cluster that is point for
+  // point the one of its last fit keeps that estimate (exactly what recomputing would give).
+  if (!shape->fit_on_latest_points) {
+    const std::vector<Eigen::Vector3d> normals =
+        EstimateNormals(shape->points_W, config_.normal_radius_m);
+    shape->center_estimate_W = EstimateCenter(shape->points_W, normals, config_.center_lambda);
+    ++summary->center_estimates;
+  }
   const bool warm = shape->has_fit;
   const std::vector<Eigen::Vector3d> fit_points =
       StridedSubset(shape->points_W, config_.max_fit_points);

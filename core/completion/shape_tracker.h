@@ -114,6 +114,7 @@ class ShapeTracker {
     int refit_inactive = 0;     // of those, for inactive shapes
     int failed_fits = 0;        // fits of this update without a usable solution
     int reused_fits = 0;        // due shapes that kept their converged fit (unchanged cluster)
+    int center_estimates = 0;   // normals + centre estimates computed (not kept from the last fit)
     int entering_planning = 0;  // active shapes whose missing surface enters planning
     int new_ids = 0;            // clusters that could not be associated with a previous shape
     int non_finite_points = 0;  // input points ignored
@@ -132,7 +133,8 @@ class ShapeTracker {
   // 3. Sets: the active_set_size clusters with the fewest points (ties: lower id) are active.
   // 4. Fits: every active shape, and every inactive one that was never fitted or whose last fit
   //    is at least inactive_refit_interval_s of plan length old; the others keep their previous
-  //    fit (with the new points). A fit estimates normals and the centre on the new points and
+  //    fit (with the new points). A fit estimates normals and the centre on the new points (kept
+  //    from the last fit when the points are exactly those of the last fit: the same values) and
   //    warm-starts from the previous fit of the same id when there is one. A failed fit is
   //    recorded in the shape's outcome and message. With reuse_unchanged_fits, a due shape whose
   //    points are exactly those of its last fit, which converged, keeps it (reused_fits; its

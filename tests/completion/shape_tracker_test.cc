@@ -313,6 +313,7 @@ TEST(ShapeTrackerTest, UnchangedClustersKeepTheirConvergedFits) {
   const auto summary2 = tracker.Update(second, 1.0);
   EXPECT_EQ(summary2.reused_fits, 2) << "fruits 0 and 1 did not change";
   EXPECT_EQ(summary2.fitted, 1) << "only fruit 2 is refit";
+  EXPECT_EQ(summary2.center_estimates, 1) << "and only its centre is estimated again";
   ASSERT_EQ(tracker.shapes().size(), 3u);
   for (int k = 0; k < 3; ++k) {
     const TrackedShape& t = tracker.shapes()[k];
@@ -341,12 +342,41 @@ TEST(ShapeTrackerTest, RefittingAnUnchangedClusterReturnsItsConvergedFit) {
   const auto summary = tracker.Update(cloud, 1.0);
   EXPECT_EQ(summary.reused_fits, 0) << "reuse is off by default";
   EXPECT_EQ(summary.fitted, 3) << "every active shape is refit";
+  EXPECT_EQ(summary.center_estimates, 0) << "unchanged points keep their normals and centre";
   for (size_t k = 0; k < before.size(); ++k) {
     const TrackedShape& t = tracker.shapes()[k];
     ASSERT_EQ(t.outcome, FitOutcome::kConverged) << t.fit_message;
     EXPECT_NEAR(t.shape.Volume() / before[k].shape.Volume(), 1.0, 1e-4) << "id " << t.id;
     EXPECT_LT((t.shape.center_W() - before[k].shape.center_W()).norm(), 1e-5) << "id " << t.id;
   }
+}
+
+TEST(ShapeTrackerTest, KeptCentreEstimatesGiveTheShapesOfARecomputation) {
+  // From a common first update, `keeping` sees the same cloud again and keeps every centre
+  // estimate; `recomputing` first sees fruit 1's points in reverse order, so when the original
+  // cloud comes back its points differ from its last fit's and its centre is estimated anew. The
+  // kept estimate must be exactly the recomputed one.
+  Rng rng(25);
+  std::vector<std::vector<Eigen::Vector3d>> seen;
+  for (int k = 0; k < 3; ++k) seen.push_back(SeenSurface(Fruit(GridCenter(k)), 300, rng));
+  PointCloud cloud, shuffled;
+  for (int k = 0; k < 3; ++k) Append(seen[k], &cloud);
+  Append(seen[0], &shuffled);
+  std::vector<Eigen::Vector3d> reversed(seen[1].rbegin(), seen[1].rend());
+  Append(reversed, &shuffled);
+  Append(seen[2], &shuffled);
+  ShapeTracker keeping({});
+  keeping.Update(cloud, 0.0);
+  ShapeTracker recomputing = keeping;
+  recomputing.Update(shuffled, 0.5);
+  const auto kept = keeping.Update(cloud, 1.0);
+  const auto recomputed = recomputing.Update(cloud, 1.0);
+  EXPECT_EQ(kept.center_estimates, 0);
+  EXPECT_EQ(recomputed.center_estimates, 1) << "fruit 1 differs from its last fit's points";
+  ASSERT_EQ(keeping.shapes().size(), 3u);
+  const TrackedShape& a = keeping.shapes()[1];
+  const TrackedShape& b = recomputing.shapes()[1];
+  EXPECT_EQ(a.center_estimate_W, b.center_estimate_W) << "a kept estimate is the recomputed one";
 }
 
 TEST(ShapeTrackerTest, SameInputsGiveIdenticalShapes) {
