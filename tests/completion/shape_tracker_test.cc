@@ -47,6 +47,13 @@ Eigen::Vector3d GridCenter(int k) {
   return Eigen::Vector3d(0.6, -0.2 + 0.15 * (k % 4), 0.5 + 0.15 * (k / 4));
 }
 
+// The seen surfaces of fruits 0 .. n - 1 on the grid (300 samples each).
+std::vector<std::vector<Eigen::Vector3d>> SeenFruits(int n, Rng& rng) {
+  std::vector<std::vector<Eigen::Vector3d>> seen;
+  for (int k = 0; k < n; ++k) seen.push_back(SeenSurface(Fruit(GridCenter(k)), 300, rng));
+  return seen;
+}
+
 // The index of the truth centre nearest to p.
 int Nearest(const std::vector<Eigen::Vector3d>& centers, const Eigen::Vector3d& p) {
   int best = 0;
@@ -293,8 +300,7 @@ TEST(ShapeTrackerTest, UnchangedClustersKeepTheirConvergedFits) {
   // Three fruits; in the second update only the last one has new points (a view that saw only
   // it). The other two are point for point the clusters of their converged fits: kept, not refit.
   Rng rng(23);
-  std::vector<std::vector<Eigen::Vector3d>> seen;
-  for (int k = 0; k < 3; ++k) seen.push_back(SeenSurface(Fruit(GridCenter(k)), 300, rng));
+  const auto seen = SeenFruits(3, rng);
   PointCloud first, second;
   for (int k = 0; k < 3; ++k) Append(seen[k], &first);
   Append(seen[0], &second);
@@ -351,14 +357,13 @@ TEST(ShapeTrackerTest, RefittingAnUnchangedClusterReturnsItsConvergedFit) {
   }
 }
 
-TEST(ShapeTrackerTest, KeptCentreEstimatesGiveTheShapesOfARecomputation) {
+TEST(ShapeTrackerTest, AKeptCentreEstimateEqualsARecomputedOne) {
   // From a common first update, `keeping` sees the same cloud again and keeps every centre
   // estimate; `recomputing` first sees fruit 1's points in reverse order, so when the original
   // cloud comes back its points differ from its last fit's and its centre is estimated anew. The
   // kept estimate must be exactly the recomputed one.
   Rng rng(25);
-  std::vector<std::vector<Eigen::Vector3d>> seen;
-  for (int k = 0; k < 3; ++k) seen.push_back(SeenSurface(Fruit(GridCenter(k)), 300, rng));
+  const auto seen = SeenFruits(3, rng);
   PointCloud cloud, shuffled;
   for (int k = 0; k < 3; ++k) Append(seen[k], &cloud);
   Append(seen[0], &shuffled);
