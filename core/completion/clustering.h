@@ -22,8 +22,8 @@ struct ClusteringConfig {
   // hang closer than tolerance_m face each other across the gap with opposite normals, so their
   // surfaces stay apart, while neighbours on one fruit (a few mm apart on a >= 2 cm radius) differ
   // by far less. On the scenario-1 ring (capsicum_6's fruits 1 and 3 hang 7.5 mm apart) every
-  // angle from 0.35 to 1.05 rad (20-60 degrees) separates both pairs and splits no fruit; 1.22 rad
-  // and more merge one pair again through the side walls next to the gap.
+  // angle from 0.35 to 1.40 rad (20-80 degrees) separates both pairs and splits no fruit; 0.17 rad
+  // splits fruits, 1.57 rad merges one pair again through the side walls next to the gap.
   double max_normal_angle_rad = 0.0;
 
   template <typename Archive>
