@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <vector>
@@ -45,6 +46,13 @@ void Append(const std::vector<Eigen::Vector3d>& points, PointCloud* cloud) {
 // Centres of fruit k on a 15 cm grid, 4 per row.
 Eigen::Vector3d GridCenter(int k) {
   return Eigen::Vector3d(0.6, -0.2 + 0.15 * (k % 4), 0.5 + 0.15 * (k / 4));
+}
+
+// A cloud of the given point lists, in order.
+PointCloud CloudOf(std::initializer_list<std::vector<Eigen::Vector3d>> parts) {
+  PointCloud cloud;
+  for (const auto& part : parts) Append(part, &cloud);
+  return cloud;
 }
 
 // The seen surfaces of fruits 0 .. n - 1 on the grid (300 samples each).
@@ -301,11 +309,9 @@ TEST(ShapeTrackerTest, UnchangedClustersKeepTheirConvergedFits) {
   // it). The other two are point for point the clusters of their converged fits: kept, not refit.
   Rng rng(23);
   const auto seen = SeenFruits(3, rng);
-  PointCloud first, second;
-  for (int k = 0; k < 3; ++k) Append(seen[k], &first);
-  Append(seen[0], &second);
-  Append(seen[1], &second);
-  Append(SeenSurface(Fruit(GridCenter(2)), 300, rng), &second);
+  const PointCloud first = CloudOf({seen[0], seen[1], seen[2]});
+  const PointCloud second =
+      CloudOf({seen[0], seen[1], SeenSurface(Fruit(GridCenter(2)), 300, rng)});
 
   ShapeCompletionConfig config;
   config.reuse_unchanged_fits = true;  // off by default
@@ -364,12 +370,8 @@ TEST(ShapeTrackerTest, AKeptCentreEstimateEqualsARecomputedOne) {
   // kept estimate must be exactly the recomputed one.
   Rng rng(25);
   const auto seen = SeenFruits(3, rng);
-  PointCloud cloud, shuffled;
-  for (int k = 0; k < 3; ++k) Append(seen[k], &cloud);
-  Append(seen[0], &shuffled);
-  std::vector<Eigen::Vector3d> reversed(seen[1].rbegin(), seen[1].rend());
-  Append(reversed, &shuffled);
-  Append(seen[2], &shuffled);
+  const PointCloud cloud = CloudOf({seen[0], seen[1], seen[2]});
+  const PointCloud shuffled = CloudOf({seen[0], {seen[1].rbegin(), seen[1].rend()}, seen[2]});
   ShapeTracker keeping({});
   keeping.Update(cloud, 0.0);
   ShapeTracker recomputing = keeping;

@@ -141,9 +141,12 @@ TEST(CliTest, ReconstructWritesAViewRowPerViewAndAFruitRowPerFruit) {
   const PointCloud surface = ReadPly(dir + "/tsdf_surface.ply");
   EXPECT_GT(surface.size(), 100u) << "the views see fruit";
   ASSERT_EQ(surface.normals.size(), surface.size()) << "the surface PLY carries nx ny nz";
+  size_t unit = 0;
   for (const Eigen::Vector3d& n : surface.normals) {
     EXPECT_TRUE(n.isZero(0.0) || std::abs(n.norm() - 1.0) < 1e-6) << "normal " << n.transpose();
+    unit += n.isZero(0.0) ? 0 : 1;
   }
+  EXPECT_GT(unit, surface.size() * 99 / 100) << "almost every surface point has a normal";
   EXPECT_NE(run.out.find("final: "), std::string::npos) << run.out;
 }
 
