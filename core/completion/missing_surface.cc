@@ -3,9 +3,8 @@
 #include <cmath>
 #include <cstddef>
 
-#include "core/geometry/kd_tree.h"
-
 #include "core/common/check.h"
+#include "core/geometry/radius_grid.h"
 
 namespace nbv::completion {
 namespace {
@@ -39,13 +38,15 @@ MissingSurface EstimateMissingSurface(const Superellipsoid& fit,
   if (finite.empty()) {
     result.missing_points_W = samples;
   } else {
-    const KdTree tree(finite);
-    const double threshold_sq = config.missing_distance_m * config.missing_distance_m;
+    // "Nearest farther than the threshold" is "none within it": a fixed-radius existence query,
+    // which a grid answers without building a kd-tree. Cells a relative 1e-9 wider than the
+    // threshold keep the answer exact (RadiusGrid::AnyWithin).
+    const RadiusGrid grid(finite, config.missing_distance_m * (1.0 + 1e-9));
     for (const Eigen::Vector3d& sample : samples) {
-      size_t index = 0;
-      double distance_sq = 0.0;
-      tree.Nearest(sample, &index, &distance_sq);
-      if (distance_sq > threshold_sq) result.missing_points_W.push_back(sample);
+      if (!sample.allFinite()) continue;  // never kept: every output vector is finite
+      if (!grid.AnyWithin(sample, config.missing_distance_m)) {
+        result.missing_points_W.push_back(sample);
+      }
     }
   }
 

@@ -41,7 +41,7 @@ struct MissingSurface {
 };
 
 // Samples config.num_samples points on `fit` (Superellipsoid::SampleSurface, the exact Fibonacci
-// projection) and keeps those whose nearest point of observed_W (kd-tree) is farther than
+// projection) and keeps those whose nearest point of observed_W is farther than
 // config.missing_distance_m. Non-finite observed points are ignored; with no finite observed
 // point every sample is missing. Requires a finite fit with positive semi-axes and exponents (what
 // FitSuperellipsoid returns) and a valid config.

@@ -33,10 +33,10 @@ uint64_t Key(int64_t x, int64_t y, int64_t z) {
 }  // namespace
 
 RadiusGrid::RadiusGrid(const std::vector<Eigen::Vector3d>& points, double radius)
-    : radius_(radius), squared_radius_(radius * radius) {
+    : radius_(radius), squared_radius_(radius * radius), inverse_cell_(1.0 / radius) {
   NBV_CHECK_MSG(radius > 0.0 && std::isfinite(radius), "RadiusGrid radius must be finite and > 0");
   NBV_CHECK_MSG(points.size() < std::numeric_limits<uint32_t>::max(), "too many points");
-  const double inverse_cell = 1.0 / radius;
+  const double inverse_cell = inverse_cell_;
   std::vector<std::pair<uint64_t, uint32_t>> keyed(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d& p = points[i];
@@ -52,8 +52,8 @@ RadiusGrid::RadiusGrid(const std::vector<Eigen::Vector3d>& points, double radius
   index_of_.resize(n);
   position_of_.resize(n);
   cell_at_.resize(n);
-  std::vector<uint64_t> cell_keys;
-  std::vector<uint32_t> cell_begin;
+  std::vector<uint64_t>& cell_keys = cell_keys_;
+  std::vector<uint32_t>& cell_begin = cell_begin_;
   for (size_t k = 0; k < n; ++k) {
     if (k == 0 || keyed[k].first != keyed[k - 1].first) {
       cell_keys.push_back(keyed[k].first);
@@ -115,6 +115,31 @@ void RadiusGrid::Neighbours(size_t i, std::vector<size_t>* indices) const {
     }
   }
   indices->resize(count);
+}
+
+bool RadiusGrid::AnyWithin(const Eigen::Vector3d& query, double max_distance) const {
+  NBV_CHECK_MSG(query.allFinite(), "RadiusGrid::AnyWithin needs a finite query");
+  NBV_CHECK_MSG(max_distance >= 0.0 && max_distance < radius_,
+                "RadiusGrid::AnyWithin needs 0 <= max_distance < radius");
+  if (cell_keys_.empty()) return false;
+  const double squared_max = max_distance * max_distance;
+  const int64_t x = CellCoordinate(query.x(), inverse_cell_);
+  const int64_t y = CellCoordinate(query.y(), inverse_cell_);
+  const int64_t z = CellCoordinate(query.z(), inverse_cell_);
+  for (int64_t dx = -1; dx <= 1; ++dx) {
+    for (int64_t dy = -1; dy <= 1; ++dy) {
+      // The column's cells (x + dx, y + dy, z - 1 .. z + 1) are consecutive keys.
+      const auto first =
+          std::lower_bound(cell_keys_.begin(), cell_keys_.end(), Key(x + dx, y + dy, z - 1));
+      const auto last = std::upper_bound(first, cell_keys_.end(), Key(x + dx, y + dy, z + 1));
+      const uint32_t begin = cell_begin_[first - cell_keys_.begin()];
+      const uint32_t end = cell_begin_[last - cell_keys_.begin()];
+      for (uint32_t j = begin; j < end; ++j) {
+        if ((sorted_points_[j] - query).squaredNorm() <= squared_max) return true;
+      }
+    }
+  }
+  return false;
 }
 
 }  // namespace nbv

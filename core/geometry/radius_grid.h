@@ -13,7 +13,8 @@ namespace nbv {
 // closer than the radius. A grid of cubic cells with the radius as edge, points stored in cell
 // order, so that a query scans nine contiguous runs of points (the 3 x 3 columns of cells around
 // it, three cells each). For the many self-queries of clustering and normal estimation this is
-// several times faster than KdTree::RadiusSearch with the same results (as sets).
+// several times faster than KdTree::RadiusSearch with the same results (as sets). AnyWithin answers
+// the same question for any query point, stopping at the first hit.
 class RadiusGrid {
  public:
   // Copies the points; the caller drops non-finite ones first (checked). radius > 0 and finite.
@@ -26,15 +27,26 @@ class RadiusGrid {
   // The order is deterministic (by cell, then by index) but otherwise unspecified.
   void Neighbours(size_t i, std::vector<size_t>* indices) const;
 
+  // Whether some point q of the set has ||q - query||^2 <= max_distance^2 (inclusive), for any
+  // finite query. Requires 0 <= max_distance < radius. The answer is exact when max_distance is
+  // below radius by a relative 1e-9 or more: that margin keeps every such point inside the
+  // 3 x 3 x 3 cells around the query's cell despite rounding in the cell coordinates.
+  bool AnyWithin(const Eigen::Vector3d& query, double max_distance) const;
+
  private:
   double radius_ = 0.0;
   double squared_radius_ = 0.0;
+  double inverse_cell_ = 0.0;
   // The points in cell order, and each one's index in the constructor's vector.
   std::vector<Eigen::Vector3d> sorted_points_;
   std::vector<size_t> index_of_;
   // Position in the sorted order of each original point, and the cell at each position.
   std::vector<uint32_t> position_of_;
   std::vector<uint32_t> cell_at_;
+  // The occupied cells' keys, ascending, and the sorted position where each cell begins (one more
+  // entry: the end).
+  std::vector<uint64_t> cell_keys_;
+  std::vector<uint32_t> cell_begin_;
   // Per cell: nine [begin, end) runs of sorted positions, one per neighbouring column.
   std::vector<std::array<uint32_t, 18>> runs_;
 };

@@ -82,6 +82,46 @@ TEST(RadiusGridTest, FarCoordinatesStayCorrect) {
 TEST(RadiusGridTest, EmptySetIsEmpty) {
   const RadiusGrid grid({}, 0.01);
   EXPECT_EQ(grid.size(), 0u);
+  EXPECT_FALSE(grid.AnyWithin(Eigen::Vector3d::Zero(), 0.005));
+}
+
+TEST(RadiusGridTest, AnyWithinAgreesWithBruteForceForFreeQueries) {
+  // Queries anywhere (not points of the set), near and between two shells, at a distance just
+  // below the grid's radius as the missing-surface test uses it.
+  Rng rng(5);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 400; ++i) {
+    Eigen::Vector3d d(rng.Normal(), rng.Normal(), rng.Normal());
+    points.push_back(Eigen::Vector3d(-0.1 * (i % 2), 0.05, 0.2) + 0.04 * d.normalized());
+  }
+  const double radius = 0.015;
+  const double max_distance = radius * (1.0 - 1e-9);
+  const RadiusGrid grid(points, radius);
+  int hits = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3d query(rng.Uniform(-0.2, 0.1), rng.Uniform(-0.05, 0.15),
+                                rng.Uniform(0.1, 0.3));
+    bool expected = false;
+    for (const Eigen::Vector3d& p : points) {
+      expected = expected || (p - query).squaredNorm() <= max_distance * max_distance;
+    }
+    ASSERT_EQ(grid.AnyWithin(query, max_distance), expected) << "query " << query.transpose();
+    hits += expected ? 1 : 0;
+  }
+  EXPECT_GT(hits, 100) << "the queries must exercise both answers";
+  EXPECT_LT(hits, 1900) << "the queries must exercise both answers";
+}
+
+TEST(RadiusGridTest, AnyWithinIsInclusive) {
+  const RadiusGrid grid({{0, 0, 0}, {1, 0, 0}}, 0.5);
+  EXPECT_TRUE(grid.AnyWithin({0.25, 0, 0}, 0.25)) << "a point at exactly max_distance counts";
+  EXPECT_FALSE(grid.AnyWithin({0.5, 0, 0}, 0.25)) << "both points are 0.5 away";
+  EXPECT_TRUE(grid.AnyWithin({1, 0, 0}, 0.0)) << "a query on a point, at distance 0";
+}
+
+TEST(RadiusGridDeathTest, AnyWithinNeedsADistanceBelowTheRadius) {
+  const RadiusGrid grid({{0, 0, 0}}, 0.5);
+  EXPECT_DEATH(grid.AnyWithin({0, 0, 0}, 0.5), "max_distance < radius");
 }
 
 }  // namespace
