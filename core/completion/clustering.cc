@@ -55,34 +55,46 @@ std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3
     const Eigen::Vector3d& nb = normal_of[b];
     return !na.isZero(0.0) && !nb.isZero(0.0) && na.dot(nb) >= min_dot;
   };
-  std::vector<char> visited(finite.size(), 0);
-  std::vector<size_t> frontier;
-  std::vector<size_t> neighbours;
-  // Seeds are taken in ascending index order, so clusters come out ordered by smallest index.
-  for (size_t seed = 0; seed < finite.size(); ++seed) {
-    if (visited[seed]) continue;
-    visited[seed] = 1;
-    frontier.assign(1, seed);
-    // `frontier` doubles as the member list: entries before `head` are expanded.
-    for (size_t head = 0; head < frontier.size(); ++head) {
-      const size_t at = frontier[head];
-      grid.Neighbours(at, &neighbours);
-      for (const size_t index : neighbours) {
-        if (visited[index] || !linked(at, index)) continue;
-        visited[index] = 1;
-        frontier.push_back(index);
-      }
+  // Union-find over the linked pairs (each pair once), with path halving; the smaller index
+  // becomes the root, so roots are the components' smallest members.
+  std::vector<uint32_t> parent(finite.size());
+  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<uint32_t>(i);
+  const auto root_of = [&parent](uint32_t i) {
+    while (parent[i] != i) {
+      parent[i] = parent[parent[i]];
+      i = parent[i];
     }
-    const size_t size = frontier.size();
-    if (size < static_cast<size_t>(config.min_points) ||
-        size > static_cast<size_t>(config.max_points)) {
+    return i;
+  };
+  grid.ForEachPair([&](size_t a, size_t b) {
+    if (!linked(a, b)) return;
+    const uint32_t ra = root_of(static_cast<uint32_t>(a));
+    const uint32_t rb = root_of(static_cast<uint32_t>(b));
+    if (ra < rb) {
+      parent[rb] = ra;
+    } else if (rb < ra) {
+      parent[ra] = rb;
+    }
+  });
+  // Components in order of their smallest (root) index, members ascending.
+  std::vector<uint32_t> size_of(finite.size(), 0);
+  for (size_t i = 0; i < finite.size(); ++i) {
+    parent[i] = root_of(static_cast<uint32_t>(i));
+    ++size_of[parent[i]];
+  }
+  std::vector<int> cluster_of(finite.size(), -1);
+  for (size_t i = 0; i < finite.size(); ++i) {
+    const uint32_t root = parent[i];
+    if (size_of[root] < static_cast<uint32_t>(config.min_points) ||
+        size_of[root] > static_cast<uint32_t>(config.max_points)) {
       continue;
     }
-    std::vector<int> cluster;
-    cluster.reserve(size);
-    for (const size_t member : frontier) cluster.push_back(original[member]);
-    std::sort(cluster.begin(), cluster.end());
-    clusters.push_back(std::move(cluster));
+    if (root == i) {
+      cluster_of[i] = static_cast<int>(clusters.size());
+      clusters.emplace_back();
+      clusters.back().reserve(size_of[root]);
+    }
+    clusters[cluster_of[root]].push_back(original[i]);
   }
   return clusters;
 }

@@ -38,7 +38,7 @@ struct ClusteringConfig {
 };
 
 // The connected components of the graph linking points closer than config.tolerance_m (RadiusGrid
-// neighbourhoods, breadth-first), as indices into `points`. Points with a non-finite coordinate
+// pairs, union-find), as indices into `points`. Points with a non-finite coordinate
 // belong to no cluster. Components with fewer than min_points or more than max_points points are
 // dropped. Each cluster's indices are sorted ascending and the clusters are ordered by their
 // smallest index, so the result depends only on the input, not on the search's visiting order.

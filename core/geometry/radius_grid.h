@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -33,6 +34,12 @@ class RadiusGrid {
   // 3 x 3 x 3 cells around the query's cell despite rounding in the cell coordinates.
   bool AnyWithin(const Eigen::Vector3d& query, double max_distance) const;
 
+  // Calls visit(i, j) once for every unordered pair of points with ||p_i - p_j||^2 < radius^2
+  // (strict), i != j, as constructor indices: the pairs Neighbours would give, each seen once
+  // instead of twice. The order is deterministic but otherwise unspecified.
+  template <typename Visit>
+  void ForEachPair(Visit&& visit) const;
+
  private:
   double radius_ = 0.0;
   double squared_radius_ = 0.0;
@@ -50,5 +57,29 @@ class RadiusGrid {
   // Per cell: nine [begin, end) runs of sorted positions, one per neighbouring column.
   std::vector<std::array<uint32_t, 18>> runs_;
 };
+
+template <typename Visit>
+void RadiusGrid::ForEachPair(Visit&& visit) const {
+  // In sorted order a cell's key, and so its positions, grow with the cell; a pair is visited
+  // from its lower position, over the same nine runs Neighbours scans, restricted to later
+  // positions. Hits go to a buffer first, branch-free, as in Neighbours.
+  std::vector<uint32_t> hits;
+  for (size_t k = 0; k < sorted_points_.size(); ++k) {
+    const Eigen::Vector3d& p = sorted_points_[k];
+    const std::array<uint32_t, 18>& runs = runs_[cell_at_[k]];
+    size_t candidates = 0;
+    for (int run = 0; run < 9; ++run) candidates += runs[2 * run + 1] - runs[2 * run];
+    hits.resize(candidates);
+    size_t count = 0;
+    for (int run = 0; run < 9; ++run) {
+      const uint32_t begin = std::max<uint32_t>(runs[2 * run], static_cast<uint32_t>(k + 1));
+      for (uint32_t j = begin; j < runs[2 * run + 1]; ++j) {
+        hits[count] = j;
+        count += (sorted_points_[j] - p).squaredNorm() < squared_radius_ ? 1 : 0;
+      }
+    }
+    for (size_t h = 0; h < count; ++h) visit(index_of_[k], index_of_[hits[h]]);
+  }
+}
 
 }  // namespace nbv

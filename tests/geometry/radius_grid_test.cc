@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstddef>
+#include <utility>
+#include <vector>
 
 #include "core/common/rng.h"
 
@@ -46,6 +49,30 @@ TEST(RadiusGridTest, NeighboursAgreeWithBruteForceOnAClusteredCloud) {
     grid.Neighbours(i, &found);
     ASSERT_EQ(Sorted(found), BruteForce(points, i, radius)) << "point " << i;
   }
+}
+
+TEST(RadiusGridTest, ForEachPairVisitsEveryNeighbourPairOnce) {
+  Rng rng(4);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 600; ++i) {
+    Eigen::Vector3d d(rng.Normal(), rng.Normal(), rng.Normal());
+    points.push_back(Eigen::Vector3d(0.02 * (i % 3), -0.01, 0.0) + 0.03 * d.normalized());
+  }
+  points.push_back(points[7]);  // a duplicate: distance 0 is a pair too
+  const double radius = 0.01;
+  const RadiusGrid grid(points, radius);
+  std::vector<std::pair<size_t, size_t>> visited;
+  grid.ForEachPair(
+      [&](size_t i, size_t j) { visited.emplace_back(std::min(i, j), std::max(i, j)); });
+  std::sort(visited.begin(), visited.end());
+  std::vector<std::pair<size_t, size_t>> expected;
+  for (size_t i = 0; i < points.size(); ++i) {
+    for (const size_t j : BruteForce(points, i, radius)) {
+      if (j > i) expected.emplace_back(i, j);
+    }
+  }
+  ASSERT_GT(expected.size(), points.size()) << "the cloud must be dense enough to have pairs";
+  EXPECT_EQ(visited, expected) << "each pair closer than the radius once, no other pair";
 }
 
 TEST(RadiusGridTest, RadiusIsStrictAndIncludesTheQueryPoint) {
