@@ -59,21 +59,34 @@ std::vector<std::vector<Eigen::Vector3d>> FourteenFruits(std::vector<Superellips
   return fruits;
 }
 
-std::vector<Eigen::Vector3d> All(const std::vector<std::vector<Eigen::Vector3d>>& fruits) {
-  std::vector<Eigen::Vector3d> all;
-  for (const auto& f : fruits) all.insert(all.end(), f.begin(), f.end());
-  return all;
+// The fourteen fruits as one cloud with outward normals (the gradient direction of each truth's F
+// at the noisy point), as the TSDF surface cloud carries them.
+nbv::PointCloud FourteenFruitsCloud(std::vector<Superellipsoid>* truth) {
+  const auto fruits = FourteenFruits(truth);
+  nbv::PointCloud cloud;
+  for (size_t k = 0; k < fruits.size(); ++k) {
+    const Superellipsoid& s = (*truth)[k];
+    for (const Eigen::Vector3d& p : fruits[k]) {
+      cloud.points.push_back(p);
+      cloud.normals.push_back(s.OutwardNormal(p));
+    }
+  }
+  return cloud;
 }
 
+// The default clustering (state.range(0) = 1: outward normals within 45 degrees) or SPEC 4.1's
+// plain rule (0).
 void BM_EuclideanClusters(benchmark::State& state) {
   std::vector<Superellipsoid> truth;
-  const std::vector<Eigen::Vector3d> cloud = All(FourteenFruits(&truth));
+  const nbv::PointCloud cloud = FourteenFruitsCloud(&truth);
+  completion::ClusteringConfig config;
+  if (state.range(0) == 0) config.max_normal_angle_rad = 0.0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(completion::EuclideanClusters(cloud, completion::ClusteringConfig{}));
+    benchmark::DoNotOptimize(completion::EuclideanClusters(cloud.points, config, cloud.normals));
   }
   state.counters["points"] = static_cast<double>(cloud.size());
 }
-BENCHMARK(BM_EuclideanClusters)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EuclideanClusters)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_EstimateNormals(benchmark::State& state) {
   std::vector<Superellipsoid> truth;
@@ -139,8 +152,7 @@ BENCHMARK(BM_RadialResiduals)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 // converged fits, as for clusters a view did not touch.
 void BM_ShapeTrackerUpdate(benchmark::State& state) {
   std::vector<Superellipsoid> truth;
-  nbv::PointCloud cloud;
-  cloud.points = All(FourteenFruits(&truth));
+  const nbv::PointCloud cloud = FourteenFruitsCloud(&truth);
   double plan_length_s = 0.0;
   completion::ShapeCompletionConfig config;
   config.reuse_unchanged_fits = state.range(0) != 0;

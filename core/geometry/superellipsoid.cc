@@ -30,6 +30,26 @@ double Superellipsoid::RadialDistance(const Eigen::Vector3d& p_W) const {
   return p_S.norm() * std::abs(1.0 - std::pow(f, -0.5 * e1));
 }
 
+Eigen::Vector3d Superellipsoid::OutwardNormal(const Eigen::Vector3d& p_W) const {
+  const Eigen::Vector3d u = (T_W_S.inverse() * p_W).cwiseQuotient(semi_axes_m);  // unit shape
+  // F = (X + Y)^(e2/e1) + Z with X = |u_x|^(2/e2), Y = |u_y|^(2/e2), Z = |u_z|^(2/e1), so
+  // dF/du_x = (2/e1) (X + Y)^(e2/e1 - 1) |u_x|^(2/e2 - 1) sign(u_x), likewise for y, and
+  // dF/du_z = (2/e1) |u_z|^(2/e1 - 1) sign(u_z); the common factor 2/e1 drops out.
+  const auto signed_power = [](double v, double exponent) {
+    return std::copysign(std::pow(std::abs(v), exponent), v);
+  };
+  const double xy = std::pow(std::abs(u.x()), 2.0 / e2) + std::pow(std::abs(u.y()), 2.0 / e2);
+  const double xy_factor = xy > 0.0 ? std::pow(xy, e2 / e1 - 1.0) : 0.0;
+  const Eigen::Vector3d gradient_unit(xy_factor * signed_power(u.x(), 2.0 / e2 - 1.0),
+                                      xy_factor * signed_power(u.y(), 2.0 / e2 - 1.0),
+                                      signed_power(u.z(), 2.0 / e1 - 1.0));
+  // Back through the scaling (d/dp_S = d/du / semi_axes) and the rotation.
+  const Eigen::Vector3d gradient_W = T_W_S.linear() * gradient_unit.cwiseQuotient(semi_axes_m);
+  const double norm = gradient_W.norm();
+  if (!(norm > 0.0) || !std::isfinite(norm)) return Eigen::Vector3d::Zero();
+  return gradient_W / norm;
+}
+
 double Superellipsoid::Volume() const {
   return 2.0 * semi_axes_m.prod() * e1 * e2 * std::beta(0.5 * e1 + 1.0, e1) *
          std::beta(0.5 * e2, 0.5 * e2);

@@ -35,6 +35,11 @@ struct Superellipsoid {
   // which is the distance to the surface along that axis.
   double RadialDistance(const Eigen::Vector3d& p_W) const;
 
+  // The outward unit normal at a world point: the normalised gradient of F (analytic, rotated to
+  // the world frame). Points on a symmetry axis get the axis direction; the centre, where the
+  // gradient vanishes, gets the zero vector.
+  Eigen::Vector3d OutwardNormal(const Eigen::Vector3d& p_W) const;
+
   // Closed-form volume V = 2abc * e1 * e2 * B(e1/2 + 1, e1) * B(e2/2, e2/2), B the beta function.
   double Volume() const;
 

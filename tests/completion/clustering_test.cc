@@ -48,6 +48,13 @@ std::vector<Eigen::Vector3d> Chain(const Eigen::Vector3d& start, int n) {
   return points;
 }
 
+// The letter of SPEC section 4.1: plain Euclidean clustering, the normal rule off.
+ClusteringConfig Plain() {
+  ClusteringConfig config;
+  config.max_normal_angle_rad = 0.0;
+  return config;
+}
+
 double MinCrossDistance(const std::vector<Eigen::Vector3d>& points, int split) {
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < split; ++i) {
@@ -62,7 +69,7 @@ TEST(EuclideanClustersTest, SpheresWhoseClosestPointsAre12MmApartAreSplit) {
   const int n = 1500;  // ~2.7 mm between neighbouring samples, far below the 1 cm tolerance
   const auto points = FacingSpheres(0.012, n);
   ASSERT_NEAR(MinCrossDistance(points, n), 0.012, 1e-9) << "test geometry: the gap is the pole gap";
-  const auto clusters = EuclideanClusters(points, ClusteringConfig{});
+  const auto clusters = EuclideanClusters(points, Plain());
   ASSERT_EQ(clusters.size(), 2u) << "a 1.2 cm gap exceeds the 1 cm tolerance: two fruits";
   EXPECT_EQ(clusters[0].size(), static_cast<size_t>(n));
   EXPECT_EQ(clusters[1].size(), static_cast<size_t>(n));
@@ -74,7 +81,7 @@ TEST(EuclideanClustersTest, SpheresWhoseClosestPointsAre8MmApartMerge) {
   const int n = 1500;
   const auto points = FacingSpheres(0.008, n);
   ASSERT_NEAR(MinCrossDistance(points, n), 0.008, 1e-9);
-  const auto clusters = EuclideanClusters(points, ClusteringConfig{});
+  const auto clusters = EuclideanClusters(points, Plain());
   ASSERT_EQ(clusters.size(), 1u) << "a 0.8 cm gap is bridged by the 1 cm tolerance";
   EXPECT_EQ(clusters[0].size(), static_cast<size_t>(2 * n));
 }
@@ -97,10 +104,9 @@ TEST(EuclideanClustersTest, NormalRuleSplitsSpheresFacingEachOther6MmApart) {
   const int n = 1500;
   const auto points = FacingSpheres(0.006, n);
   const auto normals = FacingSpheresNormals(0.006, n);
-  ASSERT_EQ(EuclideanClusters(points, ClusteringConfig{}).size(), 1u)
+  ASSERT_EQ(EuclideanClusters(points, Plain()).size(), 1u)
       << "without the normal rule a 6 mm gap is bridged";
-  ClusteringConfig config;
-  config.max_normal_angle_rad = M_PI / 4;
+  const ClusteringConfig config;  // the default: normals within 45 degrees
   const auto clusters = EuclideanClusters(points, config, normals);
   ASSERT_EQ(clusters.size(), 2u) << "facing surfaces have normals ~180 degrees apart: no link";
   EXPECT_EQ(clusters[0].size(), static_cast<size_t>(n)) << "each sphere stays whole";
@@ -114,7 +120,7 @@ TEST(EuclideanClustersTest, NormalRuleAtPiIsPlainEuclideanClustering) {
   ClusteringConfig config;
   config.max_normal_angle_rad = M_PI;
   EXPECT_EQ(EuclideanClusters(points, config, FacingSpheresNormals(0.006, n)),
-            EuclideanClusters(points, ClusteringConfig{}))
+            EuclideanClusters(points, Plain()))
       << "every pair of unit normals lies within pi";
 }
 
@@ -140,7 +146,7 @@ TEST(EuclideanClustersDeathTest, NormalRuleNeedsOneNormalPerPoint) {
 }
 
 TEST(EuclideanClustersTest, DropsClustersOutsideTheSizeRangeAndKeepsItsBounds) {
-  ClusteringConfig config;
+  ClusteringConfig config = Plain();
   config.min_points = 50;
   config.max_points = 200;
   std::vector<Eigen::Vector3d> points;
@@ -170,7 +176,7 @@ TEST(EuclideanClustersTest, InterleavedInputGivesSortedIndicesAndIgnoresNaN) {
     points.push_back(a[i]);
     points.push_back(Eigen::Vector3d(kNaN, 0, 0));
   }
-  ClusteringConfig config;
+  ClusteringConfig config = Plain();
   config.min_points = 10;
   const auto clusters = EuclideanClusters(points, config);
   ASSERT_EQ(clusters.size(), 2u);
@@ -179,15 +185,15 @@ TEST(EuclideanClustersTest, InterleavedInputGivesSortedIndicesAndIgnoresNaN) {
 }
 
 TEST(EuclideanClustersTest, DegenerateInputsGiveNoClusters) {
-  EXPECT_TRUE(EuclideanClusters({}, ClusteringConfig{}).empty());
-  EXPECT_TRUE(EuclideanClusters({Eigen::Vector3d(1, 2, 3)}, ClusteringConfig{}).empty());
+  EXPECT_TRUE(EuclideanClusters({}, Plain()).empty());
+  EXPECT_TRUE(EuclideanClusters({Eigen::Vector3d(1, 2, 3)}, Plain()).empty());
   const std::vector<Eigen::Vector3d> all_nan(100, Eigen::Vector3d::Constant(kNaN));
-  ClusteringConfig one;
+  ClusteringConfig one = Plain();
   one.min_points = 1;
   EXPECT_TRUE(EuclideanClusters(all_nan, one).empty()) << "NaN points belong to no cluster";
   // 100 copies of one point: one cluster of 100.
   const std::vector<Eigen::Vector3d> same(100, Eigen::Vector3d(0.1, 0.2, 0.3));
-  const auto clusters = EuclideanClusters(same, ClusteringConfig{});
+  const auto clusters = EuclideanClusters(same, Plain());
   ASSERT_EQ(clusters.size(), 1u);
   EXPECT_EQ(clusters[0].size(), 100u);
 }
@@ -206,8 +212,13 @@ TEST(ClusteringConfigTest, LoadsFromYamlAndRejectsMinAboveMax) {
   }
 }
 
-TEST(ClusteringConfigTest, NormalAngleIsOffByDefaultAndLimitedToPi) {
-  EXPECT_EQ(ClusteringConfig{}.max_normal_angle_rad, 0.0) << "SPEC 4.1: plain Euclidean";
+TEST(ClusteringConfigTest, NormalAngleIsFortyFiveDegreesByDefaultAndLimitedToPi) {
+  EXPECT_DOUBLE_EQ(ClusteringConfig{}.max_normal_angle_rad, M_PI / 4)
+      << "the default departs from SPEC 4.1's plain rule (0), see clustering.h";
+  EXPECT_EQ(config::LoadYamlString<ClusteringConfig>("max_normal_angle_rad: 0\n", "c.yaml")
+                .max_normal_angle_rad,
+            0.0)
+      << "0 switches the rule off";
   EXPECT_EQ(config::LoadYamlString<ClusteringConfig>("max_normal_angle_rad: 0.785\n", "c.yaml")
                 .max_normal_angle_rad,
             0.785);

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <initializer_list>
 #include <limits>
 #include <map>
+#include <utility>
 #include <vector>
 
 #include "core/common/rng.h"
@@ -27,20 +29,49 @@ Superellipsoid Fruit(const Eigen::Vector3d& center, double size_m = 0.035) {
   return s;
 }
 
-// The part of `s` facing -x (a camera at smaller x), from `samples` Fibonacci samples, with
-// 0.5 mm Gaussian noise: about samples / 2 points.
-std::vector<Eigen::Vector3d> SeenSurface(const Superellipsoid& s, int samples, Rng& rng) {
-  std::vector<Eigen::Vector3d> points;
-  for (const Eigen::Vector3d& p : s.SampleSurface(samples)) {
-    if (p.x() > s.center_W().x()) continue;
-    points.push_back(
-        p + Eigen::Vector3d(rng.Normal(0, 5e-4), rng.Normal(0, 5e-4), rng.Normal(0, 5e-4)));
-  }
-  return points;
+// `samples` noise-free Fibonacci samples of `s` with their outward normals, as the TSDF surface
+// cloud carries them (the default clustering needs them).
+PointCloud Sampled(const Superellipsoid& s, int samples) {
+  PointCloud cloud;
+  cloud.points = s.SampleSurface(samples);
+  for (const Eigen::Vector3d& p : cloud.points) cloud.normals.push_back(s.OutwardNormal(p));
+  return cloud;
 }
 
-void Append(const std::vector<Eigen::Vector3d>& points, PointCloud* cloud) {
-  cloud->points.insert(cloud->points.end(), points.begin(), points.end());
+// The part of `s` facing -x (a camera at smaller x), from `samples` Fibonacci samples, with
+// 0.5 mm Gaussian noise on the points (the normals are those of the noise-free samples): about
+// samples / 2 points.
+PointCloud SeenSurface(const Superellipsoid& s, int samples, Rng& rng) {
+  PointCloud seen;
+  const PointCloud all = Sampled(s, samples);
+  for (size_t i = 0; i < all.size(); ++i) {
+    const Eigen::Vector3d& p = all.points[i];
+    if (p.x() > s.center_W().x()) continue;
+    seen.points.push_back(
+        p + Eigen::Vector3d(rng.Normal(0, 5e-4), rng.Normal(0, 5e-4), rng.Normal(0, 5e-4)));
+    seen.normals.push_back(all.normals[i]);
+  }
+  return seen;
+}
+
+void Append(const PointCloud& part, PointCloud* cloud) {
+  cloud->points.insert(cloud->points.end(), part.points.begin(), part.points.end());
+  cloud->normals.insert(cloud->normals.end(), part.normals.begin(), part.normals.end());
+}
+
+// A cloud of points that all share one normal (degenerate inputs: a line, a speck, one point).
+PointCloud WithNormal(std::vector<Eigen::Vector3d> points, const Eigen::Vector3d& normal) {
+  PointCloud cloud;
+  cloud.normals.assign(points.size(), normal);
+  cloud.points = std::move(points);
+  return cloud;
+}
+
+// `part` with its points (and their normals) in reverse order.
+PointCloud Reversed(PointCloud part) {
+  std::reverse(part.points.begin(), part.points.end());
+  std::reverse(part.normals.begin(), part.normals.end());
+  return part;
 }
 
 // Centres of fruit k on a 15 cm grid, 4 per row.
@@ -48,16 +79,16 @@ Eigen::Vector3d GridCenter(int k) {
   return Eigen::Vector3d(0.6, -0.2 + 0.15 * (k % 4), 0.5 + 0.15 * (k / 4));
 }
 
-// A cloud of the given point lists, in order.
-PointCloud CloudOf(std::initializer_list<std::vector<Eigen::Vector3d>> parts) {
+// A cloud of the given parts, in order.
+PointCloud CloudOf(std::initializer_list<PointCloud> parts) {
   PointCloud cloud;
   for (const auto& part : parts) Append(part, &cloud);
   return cloud;
 }
 
 // The seen surfaces of fruits 0 .. n - 1 on the grid (300 samples each).
-std::vector<std::vector<Eigen::Vector3d>> SeenFruits(int n, Rng& rng) {
-  std::vector<std::vector<Eigen::Vector3d>> seen;
+std::vector<PointCloud> SeenFruits(int n, Rng& rng) {
+  std::vector<PointCloud> seen;
   for (int k = 0; k < n; ++k) seen.push_back(SeenSurface(Fruit(GridCenter(k)), 300, rng));
   return seen;
 }
@@ -129,7 +160,8 @@ TEST(ShapeTrackerTest, NewClusterGetsAFreshIdAndVanishedIdsAreNotReused) {
 }
 
 TEST(ShapeTrackerTest, ASplitClusterHandsItsIdToOnePartOnly) {
-  // Two 3 cm spheres, closest points 8 mm apart (one cluster), then 12 mm apart (two clusters).
+  // Two 3 cm spheres, closest points 8 mm apart (one cluster), then 12 mm apart (two clusters),
+  // with SPEC 4.1's plain clustering (the default's normal rule would keep them apart at 8 mm).
   // Both parts lie within the widened gate of the merged cluster, but association is one-to-one.
   const auto spheres = [](double gap_m) {
     PointCloud cloud;
@@ -138,11 +170,12 @@ TEST(ShapeTrackerTest, ASplitClusterHandsItsIdToOnePartOnly) {
       s.semi_axes_m = Eigen::Vector3d::Constant(0.03);
       s.T_W_S = MakePose(Eigen::Vector3d(0.6 + side * (0.03 + gap_m / 2), 0.0, 0.5),
                          Eigen::Quaterniond::Identity());
-      Append(s.SampleSurface(600), &cloud);
+      Append(Sampled(s, 600), &cloud);
     }
     return cloud;
   };
   ShapeCompletionConfig config;
+  config.clustering.max_normal_angle_rad = 0.0;
   config.association_distance_m = 0.05;
   config.fit.max_iterations = 20;  // the two-sphere cluster fits badly and slowly; not the point
   ShapeTracker tracker(config);
@@ -190,8 +223,7 @@ TEST(ShapeTrackerTest, EqualSizedClustersEnterTheActiveSetByLowerId) {
   PointCloud cloud;
   for (int k = 0; k < 3; ++k) {
     // The same noise-free sample at three places: exactly equal sizes.
-    const auto points = Fruit(GridCenter(k)).SampleSurface(300);
-    Append(points, &cloud);
+    Append(Sampled(Fruit(GridCenter(k)), 300), &cloud);
   }
   ShapeCompletionConfig config;
   config.active_set_size = 2;
@@ -371,7 +403,7 @@ TEST(ShapeTrackerTest, AKeptCentreEstimateEqualsARecomputedOne) {
   Rng rng(25);
   const auto seen = SeenFruits(3, rng);
   const PointCloud cloud = CloudOf({seen[0], seen[1], seen[2]});
-  const PointCloud shuffled = CloudOf({seen[0], {seen[1].rbegin(), seen[1].rend()}, seen[2]});
+  const PointCloud shuffled = CloudOf({seen[0], Reversed(seen[1]), seen[2]});
   ShapeTracker keeping({});
   keeping.Update(cloud, 0.0);
   ShapeTracker recomputing = keeping;
@@ -412,15 +444,15 @@ TEST(ShapeTrackerTest, EmptyAndOnePointCloudsGiveNoShapes) {
   EXPECT_EQ(empty.clusters, 0);
   EXPECT_EQ(empty.fitted, 0);
   EXPECT_TRUE(tracker.shapes().empty());
-  PointCloud one;
-  one.points.push_back(Eigen::Vector3d(0.1, 0.2, 0.3));
+  const PointCloud one = WithNormal({Eigen::Vector3d(0.1, 0.2, 0.3)}, Eigen::Vector3d::UnitZ());
   EXPECT_EQ(tracker.Update(one, 1.0).clusters, 0);
   EXPECT_TRUE(tracker.shapes().empty());
 }
 
 TEST(ShapeTrackerTest, CollinearClusterIsAFailedFitNotACrash) {
-  PointCloud line;
-  for (int i = 0; i < 100; ++i) line.points.push_back(Eigen::Vector3d(0.5 + 0.002 * i, 0.1, 0.7));
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 100; ++i) points.push_back(Eigen::Vector3d(0.5 + 0.002 * i, 0.1, 0.7));
+  const PointCloud line = WithNormal(points, Eigen::Vector3d::UnitZ());
   ShapeTracker tracker({});
   const auto summary = tracker.Update(line, 0.0);
   ASSERT_EQ(summary.clusters, 1);
@@ -438,10 +470,11 @@ TEST(ShapeTrackerTest, CollinearClusterIsAFailedFitNotACrash) {
 TEST(ShapeTrackerTest, TinyClusterIsTooFewPointsNotACrash) {
   ShapeCompletionConfig config;
   config.clustering.min_points = 3;
-  PointCloud tiny;
+  std::vector<Eigen::Vector3d> points;
   for (int i = 0; i < 5; ++i) {
-    tiny.points.push_back(Eigen::Vector3d(0.002 * i, 0.003 * (i % 2), 0.001 * (i % 3)));
+    points.push_back(Eigen::Vector3d(0.002 * i, 0.003 * (i % 2), 0.001 * (i % 3)));
   }
+  const PointCloud tiny = WithNormal(points, Eigen::Vector3d::UnitZ());
   ShapeTracker tracker(config);
   const auto summary = tracker.Update(tiny, 0.0);
   ASSERT_EQ(summary.clusters, 1);
@@ -454,13 +487,44 @@ TEST(ShapeTrackerTest, NaNPointsAreIgnored) {
   Rng rng(18);
   PointCloud cloud;
   Append(SeenSurface(Fruit(GridCenter(0)), 400, rng), &cloud);
-  for (int i = 0; i < 7; ++i) cloud.points.insert(cloud.points.begin() + 10 * i, {kNaN, 0.0, 0.0});
+  for (int i = 0; i < 7; ++i) {
+    cloud.points.insert(cloud.points.begin() + 10 * i, {kNaN, 0.0, 0.0});
+    cloud.normals.insert(cloud.normals.begin() + 10 * i, Eigen::Vector3d::UnitZ());
+  }
   ShapeTracker tracker({});
   const auto summary = tracker.Update(cloud, 0.0);
   EXPECT_EQ(summary.non_finite_points, 7);
   ASSERT_EQ(summary.clusters, 1);
   EXPECT_TRUE(tracker.shapes()[0].has_fit) << tracker.shapes()[0].fit_message;
   EXPECT_TRUE(AllFinite(tracker.shapes()[0]));
+}
+
+TEST(ShapeTrackerTest, DefaultClusteringKeepsFruitsCloserThanTheToleranceApart) {
+  // Two 3 cm spheres whose closest points are 6 mm apart, seen whole with outward normals: the
+  // default clustering (normals within 45 degrees) gives two shapes, SPEC 4.1's plain rule one.
+  PointCloud cloud;
+  for (const double side : {-1.0, 1.0}) {
+    Superellipsoid s;
+    s.semi_axes_m = Eigen::Vector3d::Constant(0.03);
+    s.T_W_S =
+        MakePose(Eigen::Vector3d(0.6 + side * 0.033, 0.0, 0.5),
+                 Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, side * Eigen::Vector3d::UnitY())));
+    Append(Sampled(s, 1500), &cloud);
+  }
+  ShapeTracker normal_rule({});
+  EXPECT_EQ(normal_rule.Update(cloud, 0.0).clusters, 2) << "facing surfaces do not link";
+  ShapeCompletionConfig plain;
+  plain.clustering.max_normal_angle_rad = 0.0;
+  plain.fit.max_iterations = 5;  // the two-sphere fit is not the point
+  ShapeTracker merged(plain);
+  EXPECT_EQ(merged.Update(cloud, 0.0).clusters, 1) << "a 6 mm gap is bridged by 1 cm";
+}
+
+TEST(ShapeTrackerDeathTest, DefaultClusteringNeedsTheCloudsNormals) {
+  PointCloud cloud;
+  cloud.points.assign(60, Eigen::Vector3d(0.1, 0.2, 0.3));
+  ShapeTracker tracker({});
+  EXPECT_DEATH(tracker.Update(cloud, 0.0), "needs one normal per point");
 }
 
 TEST(ShapeCompletionConfigTest, NestedYamlLoadsAndRoundTrips) {

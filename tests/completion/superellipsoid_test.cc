@@ -160,5 +160,46 @@ TEST(SuperellipsoidTest, SampleSurfaceHandlesTinyCounts) {
   EXPECT_NEAR((two[0] - two[1]).norm(), 2 * 0.045, 1e-12);
 }
 
+TEST(SuperellipsoidTest, OutwardNormalOfASphereIsRadial) {
+  const Superellipsoid s = MakeShape(0.04, 0.04, 0.04, 1.0, 1.0, SomePose());
+  for (const Eigen::Vector3d& p : s.SampleSurface(200)) {
+    const Eigen::Vector3d radial = (p - s.center_W()).normalized();
+    EXPECT_LT((s.OutwardNormal(p) - radial).norm(), 1e-12) << "at " << p.transpose();
+  }
+}
+
+TEST(SuperellipsoidTest, OutwardNormalIsTheNormalisedGradientOfF) {
+  // Against central differences of F on a boxy, rotated pepper shape, away from the symmetry
+  // planes (where F is smooth but a difference straddles a kink of |.|^(2/e - 1)).
+  const Superellipsoid s = MakeShape(0.04, 0.035, 0.045, 0.5, 0.6, SomePose());
+  int checked = 0;
+  for (const Eigen::Vector3d& p : s.SampleSurface(300)) {
+    const Eigen::Vector3d u = (s.T_W_S.inverse() * p).cwiseQuotient(s.semi_axes_m);
+    if ((u.cwiseAbs().array() < 0.05).any()) continue;
+    Eigen::Vector3d gradient;
+    const double h = 1e-7;
+    for (int axis = 0; axis < 3; ++axis) {
+      const Eigen::Vector3d step = h * Eigen::Vector3d::Unit(axis);
+      gradient(axis) = s.InsideOutside(p + step) - s.InsideOutside(p - step);
+    }
+    const Eigen::Vector3d n = s.OutwardNormal(p);
+    EXPECT_NEAR(n.norm(), 1.0, 1e-12);
+    EXPECT_LT((n - gradient.normalized()).norm(), 1e-5) << "at " << p.transpose();
+    EXPECT_GT(n.dot(p - s.center_W()), 0.0) << "outward";
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(SuperellipsoidTest, OutwardNormalOnTheAxesAndAtTheCentre) {
+  const Superellipsoid s = MakeShape(0.04, 0.035, 0.045, 0.5, 0.6, SomePose());
+  const Eigen::Matrix3d R = s.T_W_S.linear();
+  EXPECT_LT((s.OutwardNormal(s.T_W_S * Eigen::Vector3d(0, 0, 0.045)) - R.col(2)).norm(), 1e-12)
+      << "the z tip: the axis";
+  EXPECT_LT((s.OutwardNormal(s.T_W_S * Eigen::Vector3d(-0.04, 0, 0)) + R.col(0)).norm(), 1e-12)
+      << "the -x tip: minus the axis";
+  EXPECT_EQ(s.OutwardNormal(s.center_W()), Eigen::Vector3d::Zero()) << "no normal at the centre";
+}
+
 }  // namespace
 }  // namespace nbv
