@@ -313,7 +313,9 @@ const char* kReconstructHelp =
     "  --scenario FILE   scenario YAML\n"
     "  --views FILE      views YAML (scenarios/views/scenario1_ring.yaml)\n"
     "  --config FILE     mapping and shape-completion settings (keys tsdf, occupancy,\n"
-    "                    completion; absent keys keep the SPEC defaults)\n"
+    "                    completion; absent keys keep the defaults, which are the\n"
+    "                    SPEC's but for clustering.max_normal_angle_rad: 0 is\n"
+    "                    the SPEC's plain rule)\n"
     "  --seed N          seed of the sensor noise (default 0)\n"
     "  --set key=value   override a scenario key\n"
     "  --out DIR         output directory (created)\n";

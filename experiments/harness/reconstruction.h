@@ -12,7 +12,8 @@
 
 namespace nbv::harness {
 
-// Mapping and shape completion settings (SPEC sections 3 and 4), SPEC defaults.
+// Mapping and shape completion settings (SPEC sections 3 and 4): SPEC defaults, except the
+// clustering's normal rule (completion::ClusteringConfig::max_normal_angle_rad; 0 is SPEC 4.1).
 struct ReconstructionConfig {
   mapping::TsdfConfig tsdf;
   mapping::OccupancyConfig occupancy;
