@@ -1,9 +1,8 @@
 #include "core/completion/clustering.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <utility>
+#include <cstdint>
 
 #include "core/common/check.h"
 #include "core/geometry/radius_grid.h"

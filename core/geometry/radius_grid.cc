@@ -36,13 +36,12 @@ RadiusGrid::RadiusGrid(const std::vector<Eigen::Vector3d>& points, double radius
     : radius_(radius), squared_radius_(radius * radius), inverse_cell_(1.0 / radius) {
   NBV_CHECK_MSG(radius > 0.0 && std::isfinite(radius), "RadiusGrid radius must be finite and > 0");
   NBV_CHECK_MSG(points.size() < std::numeric_limits<uint32_t>::max(), "too many points");
-  const double inverse_cell = inverse_cell_;
   std::vector<std::pair<uint64_t, uint32_t>> keyed(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d& p = points[i];
     NBV_CHECK_MSG(p.allFinite(), "RadiusGrid points must be finite");
-    keyed[i] = {Key(CellCoordinate(p.x(), inverse_cell), CellCoordinate(p.y(), inverse_cell),
-                    CellCoordinate(p.z(), inverse_cell)),
+    keyed[i] = {Key(CellCoordinate(p.x(), inverse_cell_), CellCoordinate(p.y(), inverse_cell_),
+                    CellCoordinate(p.z(), inverse_cell_)),
                 static_cast<uint32_t>(i)};
   }
   std::sort(keyed.begin(), keyed.end());
@@ -52,27 +51,25 @@ RadiusGrid::RadiusGrid(const std::vector<Eigen::Vector3d>& points, double radius
   index_of_.resize(n);
   position_of_.resize(n);
   cell_at_.resize(n);
-  std::vector<uint64_t>& cell_keys = cell_keys_;
-  std::vector<uint32_t>& cell_begin = cell_begin_;
   for (size_t k = 0; k < n; ++k) {
     if (k == 0 || keyed[k].first != keyed[k - 1].first) {
-      cell_keys.push_back(keyed[k].first);
-      cell_begin.push_back(static_cast<uint32_t>(k));
+      cell_keys_.push_back(keyed[k].first);
+      cell_begin_.push_back(static_cast<uint32_t>(k));
     }
     const uint32_t i = keyed[k].second;
     sorted_points_[k] = points[i];
     index_of_[k] = i;
     position_of_[i] = static_cast<uint32_t>(k);
-    cell_at_[k] = static_cast<uint32_t>(cell_keys.size() - 1);
+    cell_at_[k] = static_cast<uint32_t>(cell_keys_.size() - 1);
   }
-  cell_begin.push_back(static_cast<uint32_t>(n));
+  cell_begin_.push_back(static_cast<uint32_t>(n));
 
   // Runs: for each of the 3 x 3 columns around a cell, the sorted positions of the cells
   // (x + dx, y + dy, z - 1 .. z + 1), which are consecutive in key order. A column's keys are the
   // cell's key plus a constant, so over the cells in key order each column's bounds only move
   // forward: nine merge-like sweeps instead of a binary search per cell and column.
-  runs_.resize(cell_keys.size());
-  const size_t num_cells = cell_keys.size();
+  runs_.resize(cell_keys_.size());
+  const size_t num_cells = cell_keys_.size();
   int run = 0;
   for (int64_t dx = -1; dx <= 1; ++dx) {
     for (int64_t dy = -1; dy <= 1; ++dy, ++run) {
@@ -83,13 +80,13 @@ RadiusGrid::RadiusGrid(const std::vector<Eigen::Vector3d>& points, double radius
       size_t lo = 0;
       size_t hi = 0;
       for (size_t c = 0; c < num_cells; ++c) {
-        const uint64_t first = cell_keys[c] + offset - 1;
-        const uint64_t last = cell_keys[c] + offset + 1;
-        while (lo < num_cells && cell_keys[lo] < first) ++lo;
+        const uint64_t first = cell_keys_[c] + offset - 1;
+        const uint64_t last = cell_keys_[c] + offset + 1;
+        while (lo < num_cells && cell_keys_[lo] < first) ++lo;
         if (hi < lo) hi = lo;
-        while (hi < num_cells && cell_keys[hi] <= last) ++hi;
-        runs_[c][2 * run] = cell_begin[lo];
-        runs_[c][2 * run + 1] = cell_begin[hi];
+        while (hi < num_cells && cell_keys_[hi] <= last) ++hi;
+        runs_[c][2 * run] = cell_begin_[lo];
+        runs_[c][2 * run + 1] = cell_begin_[hi];
       }
     }
   }

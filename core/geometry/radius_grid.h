@@ -14,8 +14,8 @@ namespace nbv {
 // closer than the radius. A grid of cubic cells with the radius as edge, points stored in cell
 // order, so that a query scans nine contiguous runs of points (the 3 x 3 columns of cells around
 // it, three cells each). For the many self-queries of clustering and normal estimation this is
-// several times faster than KdTree::RadiusSearch with the same results (as sets). AnyWithin answers
-// the same question for any query point, stopping at the first hit.
+// several times faster than KdTree::RadiusSearch with the same results (as sets). AnyWithin asks,
+// for any query point, whether some point lies within a distance, stopping at the first hit.
 class RadiusGrid {
  public:
   // Copies the points; the caller drops non-finite ones first (checked). radius > 0 and finite.
