@@ -128,6 +128,9 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
       row.plan_length_s = plan_length_s;
       row.camera_W = T_W_C.translation();
       Stopwatch stopwatch;
+      // The rendered robot stands where the arm is, so that the camera sees it (and the self-filter
+      // removes it) there, not at the renderer's initial home pose.
+      renderer->SetJoints(q);
       const sim::RgbdFrame frame = sensor.Capture(T_W_C, sensor_rng);
       row.render_ms = stopwatch.ElapsedMs();
       stopwatch.Restart();
