@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/motion/self_filter.h"
 #include "core/motion/ur_kinematics.h"
 #include "core/perception/depth_to_cloud.h"
 #include "core/perception/fruit_mask.h"
@@ -98,6 +99,38 @@ TEST(RenderTest, MujocoKinematicsAgreeWithDhFormula) {
         << "trial " << trial;
   }
   mj_deleteData(d);
+}
+
+// What the trial relies on: with the renderer posed at the arm's joints, every robot pixel the
+// camera sees lies on the robot model at those joints, so the self-filter removes it; filtering
+// at other joints (the renderer's home pose) removes most of it not.
+TEST(RenderTest, RobotRenderedAtPosedJointsIsRemovedByTheSelfFilterThere) {
+  const Scenario scenario = BareStaticScenario();
+  const auto world = World::Create(scenario);
+  auto renderer = Renderer::Create(*world);
+  const Intrinsics k = world->CameraIntrinsics();
+  Eigen::VectorXd q = world->HomeJoints();
+  q[0] += 1.2;  // shoulder pan: the arm swings well away from home
+  q[1] -= 0.4;
+  renderer->SetJoints(q);
+  const Pose T_W_C = LookAt(Eigen::Vector3d(1.6, 1.4, 1.5), Eigen::Vector3d(0.0, 0.0, 1.0));
+  DepthImage depth = renderer->RenderDepth(T_W_C, k);
+  const LabelImage labels = renderer->RenderLabels(T_W_C, k);
+  for (int v = 0; v < depth.height(); ++v) {
+    for (int u = 0; u < depth.width(); ++u) {
+      if (labels.at(u, v) != labels::kRobot) depth.at(u, v) = 0.0f;
+    }
+  }
+  const PointCloud robot =
+      perception::DepthToCloud(depth, k, T_W_C, scenario.config.camera.min_range_m,
+                               scenario.config.camera.max_range_m, nullptr, nullptr);
+  ASSERT_GT(robot.size(), 500u) << "test geometry: the camera must see the arm";
+  const motion::SelfFilter filter(world->robot());
+  const size_t left_at_q = filter.Apply(q, robot).cloud_W.size();
+  EXPECT_LE(left_at_q, robot.size() / 100)
+      << left_at_q << " of " << robot.size() << " robot points are not on the robot at q";
+  const size_t left_at_home = filter.Apply(world->HomeJoints(), robot).cloud_W.size();
+  EXPECT_GT(left_at_home, robot.size() / 2) << "the arm at q is not where it is at home";
 }
 
 TEST(RenderTest, ShadowingLeavesAFlatFloorIntact) {
