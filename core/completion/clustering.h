@@ -24,8 +24,8 @@ struct ClusteringConfig {
   // and the paper. The default, 45 degrees, departs from it: with plain clustering the scenario-1
   // ring's two pairs of fruits that hang 7.5 mm apart (capsicum_6's fruits 1 and 3) become one
   // cluster each, fitted as one shape over two fruits, which misses the issue-3 Chamfer target
-  // (5.54 mm against 4) and decides trial means (one 2812 ml fit on a 147 ml fruit); the paper
-  // itself rejects instance maps that "merged multiple closely positioned fruits". On the ring
+  // (5.54 mm against 4) and costs trial means; the paper itself rejects instance maps that
+  // "merged multiple closely positioned fruits". On the ring
   // every angle from 0.35 to 1.40 rad (20-80 degrees) separates both pairs and splits no fruit;
   // 0.17 rad splits fruits, 1.57 rad merges one pair again through the side walls next to the gap.
   double max_normal_angle_rad = 0.78539816339744831;  // pi / 4
