@@ -94,24 +94,7 @@ RadiusGrid::RadiusGrid(const std::vector<Eigen::Vector3d>& points, double radius
 
 void RadiusGrid::Neighbours(size_t i, std::vector<size_t>* indices) const {
   NBV_CHECK(i < size());
-  indices->clear();
-  const uint32_t k = position_of_[i];
-  const Eigen::Vector3d& p = sorted_points_[k];
-  const std::array<uint32_t, 18>& runs = runs_[cell_at_[k]];
-  size_t candidates = 0;
-  for (int run = 0; run < 9; ++run) candidates += runs[2 * run + 1] - runs[2 * run];
-  // Branch-free: every candidate is written and the count advances only for hits (about a third
-  // of the candidates on a surface, which a branch would mispredict).
-  indices->resize(candidates);
-  size_t* out = indices->data();
-  size_t count = 0;
-  for (int run = 0; run < 9; ++run) {
-    for (uint32_t j = runs[2 * run]; j < runs[2 * run + 1]; ++j) {
-      out[count] = index_of_[j];
-      count += (sorted_points_[j] - p).squaredNorm() < squared_radius_ ? 1 : 0;
-    }
-  }
-  indices->resize(count);
+  HitsFrom(position_of_[i], 0, indices, [this](uint32_t j) { return index_of_[j]; });
 }
 
 bool RadiusGrid::AnyWithin(const Eigen::Vector3d& query, double max_distance) const {

@@ -56,29 +56,42 @@ class RadiusGrid {
   std::vector<uint32_t> cell_begin_;
   // Per cell: nine [begin, end) runs of sorted positions, one per neighbouring column.
   std::vector<std::array<uint32_t, 18>> runs_;
+
+  // Writes value(j) to `out` for every sorted position j >= first in the nine runs around sorted
+  // position k whose point is closer than the radius to k's (k itself when first <= k).
+  template <typename Value>
+  void HitsFrom(size_t k, uint32_t first, std::vector<size_t>* out, Value&& value) const;
 };
+
+template <typename Value>
+void RadiusGrid::HitsFrom(size_t k, uint32_t first, std::vector<size_t>* out, Value&& value) const {
+  const Eigen::Vector3d& p = sorted_points_[k];
+  const std::array<uint32_t, 18>& runs = runs_[cell_at_[k]];
+  size_t candidates = 0;
+  for (int run = 0; run < 9; ++run) candidates += runs[2 * run + 1] - runs[2 * run];
+  // Branch-free: every candidate is written and the count advances only for hits (about a third
+  // of the candidates on a surface, which a branch would mispredict).
+  out->resize(candidates);
+  size_t* written = out->data();
+  size_t count = 0;
+  for (int run = 0; run < 9; ++run) {
+    for (uint32_t j = std::max(runs[2 * run], first); j < runs[2 * run + 1]; ++j) {
+      written[count] = value(j);
+      count += (sorted_points_[j] - p).squaredNorm() < squared_radius_ ? 1 : 0;
+    }
+  }
+  out->resize(count);
+}
 
 template <typename Visit>
 void RadiusGrid::ForEachPair(Visit&& visit) const {
   // In sorted order a cell's key, and so its positions, grow with the cell; a pair is visited
   // from its lower position, over the same nine runs Neighbours scans, restricted to later
-  // positions. Hits go to a buffer first, branch-free, as in Neighbours.
-  std::vector<uint32_t> hits;
+  // positions.
+  std::vector<size_t> hits;
   for (size_t k = 0; k < sorted_points_.size(); ++k) {
-    const Eigen::Vector3d& p = sorted_points_[k];
-    const std::array<uint32_t, 18>& runs = runs_[cell_at_[k]];
-    size_t candidates = 0;
-    for (int run = 0; run < 9; ++run) candidates += runs[2 * run + 1] - runs[2 * run];
-    hits.resize(candidates);
-    size_t count = 0;
-    for (int run = 0; run < 9; ++run) {
-      const uint32_t begin = std::max<uint32_t>(runs[2 * run], static_cast<uint32_t>(k + 1));
-      for (uint32_t j = begin; j < runs[2 * run + 1]; ++j) {
-        hits[count] = j;
-        count += (sorted_points_[j] - p).squaredNorm() < squared_radius_ ? 1 : 0;
-      }
-    }
-    for (size_t h = 0; h < count; ++h) visit(index_of_[k], index_of_[hits[h]]);
+    HitsFrom(k, static_cast<uint32_t>(k + 1), &hits, [this](uint32_t j) { return index_of_[j]; });
+    for (const size_t j : hits) visit(index_of_[k], j);
   }
 }
 

@@ -103,7 +103,7 @@ TEST(RenderTest, MujocoKinematicsAgreeWithDhFormula) {
 
 // What the trial relies on: with the renderer posed at the arm's joints, every robot pixel the
 // camera sees lies on the robot model at those joints, so the self-filter removes it; filtering
-// at other joints (the renderer's home pose) removes most of it not.
+// at other joints (the renderer's home pose) leaves most of it.
 TEST(RenderTest, RobotRenderedAtPosedJointsIsRemovedByTheSelfFilterThere) {
   const Scenario scenario = BareStaticScenario();
   const auto world = World::Create(scenario);
