@@ -16,6 +16,7 @@ endif()
 find_package(Ceres REQUIRED)      # Ceres::ceres (2.1, static)
 find_package(octomap REQUIRED)    # targets octomap, octomath (no namespace), 1.9.7
 find_package(nanoflann REQUIRED)  # nanoflann::nanoflann (header-only kd-tree)
+find_package(nlohmann_json 3 REQUIRED)  # nlohmann_json::nlohmann_json (header-only JSON, 3.11)
 find_package(ompl REQUIRED)       # 1.5.2: no target; wrapped in nbv::ompl below
 if(NOT TARGET nbv::ompl)
   add_library(nbv::ompl INTERFACE IMPORTED)

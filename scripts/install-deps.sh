@@ -8,7 +8,7 @@ packages=(
   cmake ninja-build pkg-config g++ make git ca-certificates
   libmujoco-dev libosmesa6-dev libgl-dev libopengl-dev libegl-dev libqhull-dev
   libeigen3-dev liboctomap-dev libceres-dev libompl-dev liburdfdom-dev libyaml-cpp-dev
-  libnanoflann-dev libpng-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libnanoflann-dev libpng-dev libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
   # OMPL's CMake config links these three, but libompl-dev does not depend on them.
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   clang-format

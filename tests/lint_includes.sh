@@ -10,7 +10,7 @@ if [ -n "$bad" ]; then
   echo "$bad"
   status=1
 fi
-bad=$(grep -rnE '#include\s*<(yaml-cpp|pcl|octomap|ceres|ompl|urdf|mujoco|png|GL|nanoflann)' \
+bad=$(grep -rnE '#include\s*<(yaml-cpp|pcl|octomap|ceres|ompl|urdf|mujoco|png|GL|nanoflann|nlohmann)' \
       --include='*.h' core sim experiments || true)
 if [ -n "$bad" ]; then
   echo "public headers include third-party libraries (keep them in .cc files):"

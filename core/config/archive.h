@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -46,6 +47,11 @@ class Archive {
   // A 3-vector written as [x, y, z]; the range applies to each component.
   virtual void Visit(std::string_view key, Eigen::Vector3d* value, const Range& range = {}) = 0;
   virtual void Visit(std::string_view key, std::vector<double>* value, const Range& range = {}) = 0;
+  // A number that may be absent: a metric with no data (nothing detected) is no value, never 0.
+  // Written as null (JSON, YAML) or an empty cell (CSV); the range applies to a present value.
+  virtual void Visit(std::string_view key, std::optional<double>* value,
+                     const Range& range = {}) = 0;
+  virtual void Visit(std::string_view key, std::vector<std::string>* value) = 0;
   // A string that must be one of `choices`.
   virtual void VisitChoice(std::string_view key, std::string* value,
                            const std::vector<std::string>& choices) = 0;

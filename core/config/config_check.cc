@@ -21,6 +21,10 @@ void ConfigChecker::Visit(std::string_view key, std::vector<double>* value, cons
   for (const double v : *value) Check(range.Contains(v), key, "must be " + range.Describe());
 }
 
+void ConfigChecker::Visit(std::string_view key, std::optional<double>* value, const Range& range) {
+  if (value->has_value()) Check(range.Contains(**value), key, "must be " + range.Describe());
+}
+
 void ConfigChecker::Require(bool ok, std::string_view key, const std::string& what) {
   Check(ok, key, what);
 }

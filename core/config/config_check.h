@@ -22,6 +22,8 @@ class ConfigChecker final : public Archive {
   void Visit(std::string_view, std::string*) override {}
   void Visit(std::string_view key, Eigen::Vector3d* value, const Range& range = {}) override;
   void Visit(std::string_view key, std::vector<double>* value, const Range& range = {}) override;
+  void Visit(std::string_view key, std::optional<double>* value, const Range& range = {}) override;
+  void Visit(std::string_view, std::vector<std::string>*) override {}
   void VisitChoice(std::string_view, std::string*, const std::vector<std::string>&) override {}
   using Archive::Visit;
   void Require(bool ok, std::string_view key, const std::string& what) override;

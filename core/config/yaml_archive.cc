@@ -309,6 +309,32 @@ void YamlReader::Visit(std::string_view key, std::vector<double>* value, const R
   *value = std::move(out);
 }
 
+void YamlReader::Visit(std::string_view key, std::optional<double>* value, const Range& range) {
+  const YAML::Node n = impl_->Child(key);
+  if (!n.IsDefined()) return;
+  if (n.IsNull()) {
+    value->reset();
+    return;
+  }
+  if (!n.IsScalar()) impl_->Fail(n, impl_->ChildPath(key) + ": expected a number or null");
+  *value = impl_->ReadDouble(n, impl_->ChildPath(key), range);
+}
+
+void YamlReader::Visit(std::string_view key, std::vector<std::string>* value) {
+  const YAML::Node n = impl_->Child(key);
+  if (!n.IsDefined()) return;
+  const std::string path = impl_->ChildPath(key);
+  if (!n.IsSequence()) impl_->Fail(n, path + ": expected a list of values");
+  std::vector<std::string> out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar()) {
+      impl_->Fail(n[i], path + "[" + std::to_string(i) + "]: expected a single value");
+    }
+    out.push_back(n[i].Scalar());
+  }
+  *value = std::move(out);
+}
+
 void YamlReader::VisitChoice(std::string_view key, std::string* value,
                              const std::vector<std::string>& choices) {
   const YAML::Node n = impl_->Scalar(key);
@@ -404,6 +430,19 @@ void YamlWriter::Visit(std::string_view key, Eigen::Vector3d* value, const Range
 void YamlWriter::Visit(std::string_view key, std::vector<double>* value, const Range&) {
   impl_->out << YAML::Key << std::string(key) << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (const double x : *value) impl_->out << FormatDouble(x);
+  impl_->out << YAML::EndSeq;
+}
+void YamlWriter::Visit(std::string_view key, std::optional<double>* value, const Range&) {
+  impl_->out << YAML::Key << std::string(key) << YAML::Value;
+  if (value->has_value()) {
+    impl_->out << FormatDouble(**value);
+  } else {
+    impl_->out << YAML::Null;
+  }
+}
+void YamlWriter::Visit(std::string_view key, std::vector<std::string>* value) {
+  impl_->out << YAML::Key << std::string(key) << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const std::string& x : *value) impl_->out << YAML::DoubleQuoted << x;
   impl_->out << YAML::EndSeq;
 }
 void YamlWriter::VisitChoice(std::string_view key, std::string* value,

@@ -39,6 +39,8 @@ class YamlReader final : public Archive {
   void Visit(std::string_view key, std::string* value) override;
   void Visit(std::string_view key, Eigen::Vector3d* value, const Range& range = {}) override;
   void Visit(std::string_view key, std::vector<double>* value, const Range& range = {}) override;
+  void Visit(std::string_view key, std::optional<double>* value, const Range& range = {}) override;
+  void Visit(std::string_view key, std::vector<std::string>* value) override;
   void VisitChoice(std::string_view key, std::string* value,
                    const std::vector<std::string>& choices) override;
   using Archive::Visit;
@@ -73,6 +75,8 @@ class YamlWriter final : public Archive {
   void Visit(std::string_view key, std::string* value) override;
   void Visit(std::string_view key, Eigen::Vector3d* value, const Range& range = {}) override;
   void Visit(std::string_view key, std::vector<double>* value, const Range& range = {}) override;
+  void Visit(std::string_view key, std::optional<double>* value, const Range& range = {}) override;
+  void Visit(std::string_view key, std::vector<std::string>* value) override;
   void VisitChoice(std::string_view key, std::string* value,
                    const std::vector<std::string>& choices) override;
   using Archive::Visit;

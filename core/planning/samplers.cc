@@ -232,6 +232,7 @@ SampleSet SampleMissingSurface(const OccupancyMap& map,
       continue;
     }
     set.viewpoints.push_back(MakeViewpoint(origin_W, direction_W, target_W, R_W_current));
+    set.viewpoints.back().shape_index = entry.shape_index;
     set.shape_indices.push_back(entry.shape_index);
   }
   return set;

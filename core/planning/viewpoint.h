@@ -19,6 +19,9 @@ struct Viewpoint {
   double gain = 0.0;     // information gain, after the VpD weighting where that applies
   double vpd = 1.0;      // viewpoint dissimilarity against the past views (1 when unused)
   double utility = 0.0;  // gain - alpha * motion distance
+  // NBV-SC's targeted candidates: the index into PlanningInput::shapes of the shape whose
+  // missing surface it aims at; -1 for every other candidate.
+  int shape_index = -1;
 };
 
 // The optical-frame pose at origin_W looking along direction_W (normalised here): the current

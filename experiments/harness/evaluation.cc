@@ -2,7 +2,7 @@
 
 #include "core/metrics/chamfer.h"
 #include "core/metrics/matching.h"
-#include "experiments/harness/format.h"
+#include "experiments/harness/records.h"
 
 namespace nbv::harness {
 
@@ -37,6 +37,8 @@ Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Dete
   EvaluationSummary& s = evaluation.summary;
   s.fruits = static_cast<int>(truth.size());
   int chamfers = 0;
+  double sum_fitted = 0.0, sum_mesh = 0.0, sum_center = 0.0;
+  double sum_r2t = 0.0, sum_t2r = 0.0, sum_mean = 0.0;
   for (const metrics::Match& match :
        metrics::GreedyMatch(detected_centers, truth_centers, max_match_distance_m)) {
     const FruitTruth& t = truth[match.truth];
@@ -54,50 +56,62 @@ Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Dete
     e.chamfer_truth_to_reconstruction_mm = chamfer.truth_to_reconstruction_mm;
     e.chamfer_mean_mm = chamfer.mean_mm;
     ++s.detected;
-    s.mean_accuracy_fitted += e.accuracy_fitted;
-    s.mean_accuracy_mesh += e.accuracy_mesh;
-    s.mean_center_error_m += e.center_error_m;
+    sum_fitted += e.accuracy_fitted;
+    sum_mesh += e.accuracy_mesh;
+    sum_center += e.center_error_m;
     if (chamfer.valid) {
       ++chamfers;
-      s.mean_chamfer_reconstruction_to_truth_mm += e.chamfer_reconstruction_to_truth_mm;
-      s.mean_chamfer_truth_to_reconstruction_mm += e.chamfer_truth_to_reconstruction_mm;
-      s.mean_chamfer_mm += e.chamfer_mean_mm;
+      sum_r2t += e.chamfer_reconstruction_to_truth_mm;
+      sum_t2r += e.chamfer_truth_to_reconstruction_mm;
+      sum_mean += e.chamfer_mean_mm;
     }
   }
   if (s.detected > 0) {
-    s.mean_accuracy_fitted /= s.detected;
-    s.mean_accuracy_mesh /= s.detected;
-    s.mean_center_error_m /= s.detected;
+    s.mean_accuracy_fitted = sum_fitted / s.detected;
+    s.mean_accuracy_mesh = sum_mesh / s.detected;
+    s.mean_center_error_m = sum_center / s.detected;
   }
   if (chamfers > 0) {
-    s.mean_chamfer_reconstruction_to_truth_mm /= chamfers;
-    s.mean_chamfer_truth_to_reconstruction_mm /= chamfers;
-    s.mean_chamfer_mm /= chamfers;
+    s.mean_chamfer_reconstruction_to_truth_mm = sum_r2t / chamfers;
+    s.mean_chamfer_truth_to_reconstruction_mm = sum_t2r / chamfers;
+    s.mean_chamfer_mm = sum_mean / chamfers;
   }
   return evaluation;
 }
 
-std::string FruitsCsv(const Evaluation& evaluation, const std::vector<FruitTruth>& truth,
-                      const sim::World& world) {
-  std::string csv =
-      "fruit_id,plant,matched,center_error_mm,v_detected_ml,v_gt_fitted_ml,v_gt_mesh_ml,"
-      "accuracy_fitted,accuracy_mesh,chamfer_reconstruction_to_truth_mm,"
-      "chamfer_truth_to_reconstruction_mm,chamfer_mean_mm\n";
+std::vector<FruitRecord> FruitRecords(const Evaluation& evaluation,
+                                      const std::vector<FruitTruth>& truth, const sim::World& world,
+                                      const std::vector<int>& shape_ids) {
   std::vector<std::string> plant_of_fruit;
   for (const sim::Plant& plant : world.plants()) {
     for (size_t k = 0; k < plant.fruits.size(); ++k) plant_of_fruit.push_back(plant.name);
   }
+  std::vector<FruitRecord> rows;
   for (size_t i = 0; i < evaluation.fruits.size(); ++i) {
     const FruitEvaluation& e = evaluation.fruits[i];
-    csv += std::to_string(e.fruit_id) + "," + plant_of_fruit[i] + "," + (e.matched ? "1" : "0") +
-           "," + Fixed(e.center_error_m * 1e3, 2) + "," + Fixed(e.detected_volume_m3 * 1e6, 2) +
-           "," + Fixed(truth[i].fitted_volume_m3 * 1e6, 2) + "," +
-           Fixed(truth[i].mesh_volume_m3 * 1e6, 2) + "," + Fixed(e.accuracy_fitted, 4) + "," +
-           Fixed(e.accuracy_mesh, 4) + "," + Fixed(e.chamfer_reconstruction_to_truth_mm, 3) + "," +
-           Fixed(e.chamfer_truth_to_reconstruction_mm, 3) + "," + Fixed(e.chamfer_mean_mm, 3) +
-           "\n";
+    FruitRecord r;
+    r.fruit_id = e.fruit_id;
+    r.plant = plant_of_fruit[i];
+    r.matched = e.matched;
+    r.v_gt_fitted_ml = truth[i].fitted_volume_m3 * 1e6;
+    r.v_gt_mesh_ml = truth[i].mesh_volume_m3 * 1e6;
+    if (e.matched) {
+      if (e.detection >= 0 && e.detection < static_cast<int>(shape_ids.size())) {
+        r.shape_id = shape_ids[e.detection];
+      }
+      r.center_error_mm = e.center_error_m * 1e3;
+      r.v_detected_ml = e.detected_volume_m3 * 1e6;
+      r.accuracy_fitted = e.accuracy_fitted;
+      r.accuracy_mesh = e.accuracy_mesh;
+      if (e.chamfer_valid) {
+        r.chamfer_reconstruction_to_truth_mm = e.chamfer_reconstruction_to_truth_mm;
+        r.chamfer_truth_to_reconstruction_mm = e.chamfer_truth_to_reconstruction_mm;
+        r.chamfer_mean_mm = e.chamfer_mean_mm;
+      }
+    }
+    rows.push_back(std::move(r));
   }
-  return csv;
+  return rows;
 }
 
 }  // namespace nbv::harness

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,8 @@
 #include "sim/world.h"
 
 namespace nbv::harness {
+
+struct FruitRecord;  // records.h
 
 // Ground truth of one fruit as the evaluator uses it (SPEC section 8).
 struct FruitTruth {
@@ -29,6 +32,7 @@ std::vector<FruitTruth> MakeFruitTruth(const sim::World& world,
 
 // One detected fruit: a fitted shape and the reconstructed surface points it was fitted to.
 struct Detection {
+  int shape_id = -1;  // the tracker's id
   Superellipsoid shape;
   std::vector<Eigen::Vector3d> points_W;
 };
@@ -48,16 +52,17 @@ struct FruitEvaluation {
   double chamfer_mean_mm = 0.0;
 };
 
-// Summary over the detected fruits (means; 0 when none is detected).
+// Summary over the detected fruits. A mean over nothing (no fruit detected, or no detected fruit
+// with a Chamfer pair) is absent: no data is not a perfect score.
 struct EvaluationSummary {
   int detected = 0;
   int fruits = 0;
-  double mean_accuracy_fitted = 0.0;
-  double mean_accuracy_mesh = 0.0;
-  double mean_center_error_m = 0.0;
-  double mean_chamfer_reconstruction_to_truth_mm = 0.0;
-  double mean_chamfer_truth_to_reconstruction_mm = 0.0;
-  double mean_chamfer_mm = 0.0;
+  std::optional<double> mean_accuracy_fitted;
+  std::optional<double> mean_accuracy_mesh;
+  std::optional<double> mean_center_error_m;
+  std::optional<double> mean_chamfer_reconstruction_to_truth_mm;
+  std::optional<double> mean_chamfer_truth_to_reconstruction_mm;
+  std::optional<double> mean_chamfer_mm;
 };
 
 struct Evaluation {
@@ -70,8 +75,10 @@ struct Evaluation {
 Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Detection>& detections,
                     double max_match_distance_m = 0.10);
 
-// fruits.csv (SPEC section 7): a header and one row per ground-truth fruit, final state.
-std::string FruitsCsv(const Evaluation& evaluation, const std::vector<FruitTruth>& truth,
-                      const sim::World& world);
+// The rows of fruits.csv (SPEC section 7): one per ground-truth fruit, final state.
+// `shape_ids[i]` is the tracker id of detection i.
+std::vector<FruitRecord> FruitRecords(const Evaluation& evaluation,
+                                      const std::vector<FruitTruth>& truth, const sim::World& world,
+                                      const std::vector<int>& shape_ids);
 
 }  // namespace nbv::harness

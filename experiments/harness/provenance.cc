@@ -96,24 +96,4 @@ double PeakRssMb() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: KiB
 }
 
-config::JsonObject ToJsonObject(const Provenance& p) {
-  config::JsonObject libraries;
-  libraries.Add("mujoco", p.mujoco_version)
-      .Add("ceres", p.ceres_version)
-      .Add("ompl", p.ompl_version)
-      .Add("octomap", p.octomap_version)
-      .Add("eigen", p.eigen_version)
-      .Add("yaml_cpp", p.yaml_cpp_version);
-  config::JsonObject out;
-  out.Add("git_revision", p.git_revision)
-      .Add("git_dirty", p.git_dirty)
-      .Add("build_type", p.build_type)
-      .Add("compiler", p.compiler)
-      .Add("libraries", libraries)
-      .Add("cpu_model", p.cpu_model)
-      .Add("hostname", p.hostname)
-      .Add("os", p.os);
-  return out;
-}
-
 }  // namespace nbv::harness

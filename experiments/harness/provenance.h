@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "core/config/json_writer.h"
+#include "core/config/archive.h"
 
 namespace nbv::harness {
 
@@ -26,6 +26,36 @@ struct Provenance {
   std::string cpu_model;  // "model name" of /proc/cpuinfo, "unknown" where it has none
   std::string hostname;
   std::string os;  // uname: system, release and machine, e.g. "Linux 6.1.0-18-amd64 x86_64"
+
+  // {"git_revision", "git_dirty", "build_type", "compiler", "libraries": {"mujoco", "ceres",
+  // "ompl", "octomap", "eigen", "yaml_cpp"}, "cpu_model", "hostname", "os"}, in that order.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("git_revision", &git_revision);
+    a->Visit("git_dirty", &git_dirty);
+    a->Visit("build_type", &build_type);
+    a->Visit("compiler", &compiler);
+    Libraries libraries{this};
+    a->Visit("libraries", &libraries);
+    a->Visit("cpu_model", &cpu_model);
+    a->Visit("hostname", &hostname);
+    a->Visit("os", &os);
+  }
+
+ private:
+  // The library versions as one nested object.
+  struct Libraries {
+    Provenance* p;
+    template <typename Archive>
+    void Serialize(Archive* a) {
+      a->Visit("mujoco", &p->mujoco_version);
+      a->Visit("ceres", &p->ceres_version);
+      a->Visit("ompl", &p->ompl_version);
+      a->Visit("octomap", &p->octomap_version);
+      a->Visit("eigen", &p->eigen_version);
+      a->Visit("yaml_cpp", &p->yaml_cpp_version);
+    }
+  };
 };
 
 // Reads the compile-time facts and asks the system for the rest. Never fails: a fact that cannot
@@ -34,9 +64,5 @@ Provenance GatherProvenance();
 
 // The peak resident set size of this process so far (getrusage ru_maxrss), in MiB.
 double PeakRssMb();
-
-// {"git_revision", "git_dirty", "build_type", "compiler", "libraries": {"mujoco", "ceres",
-// "ompl", "octomap", "eigen", "yaml_cpp"}, "cpu_model", "hostname", "os"}, in that order.
-config::JsonObject ToJsonObject(const Provenance& provenance);
 
 }  // namespace nbv::harness

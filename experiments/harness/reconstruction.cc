@@ -1,5 +1,9 @@
 #include "experiments/harness/reconstruction.h"
 
+#include <cstdint>
+#include <cstring>
+#include <unordered_map>
+
 #include "core/common/timer.h"
 
 namespace nbv::harness {
@@ -40,9 +44,35 @@ std::vector<Detection> Reconstruction::Detections() const {
   std::vector<Detection> detections;
   for (const auto& shape : tracker_.shapes()) {
     if (!shape.has_fit) continue;
-    detections.push_back({shape.shape, shape.points_W});
+    detections.push_back({shape.id, shape.shape, shape.points_W});
   }
   return detections;
+}
+
+std::vector<int> Reconstruction::SurfaceClusterIds() const {
+  // The tracker's cluster points are copies of surface points, so an exact match finds them.
+  struct Hash {
+    size_t operator()(const Eigen::Vector3d& p) const {
+      size_t h = 0;
+      for (int k = 0; k < 3; ++k) {
+        std::uint64_t bits = 0;
+        const double v = p[k];
+        std::memcpy(&bits, &v, sizeof(bits));
+        h = h * 1000003u ^ std::hash<std::uint64_t>()(bits);
+      }
+      return h;
+    }
+  };
+  std::unordered_map<Eigen::Vector3d, int, Hash> id_of_point;
+  for (const completion::TrackedShape& shape : tracker_.shapes()) {
+    for (const Eigen::Vector3d& p : shape.points_W) id_of_point.emplace(p, shape.id);
+  }
+  std::vector<int> ids(surface_.size(), -1);
+  for (size_t i = 0; i < surface_.size(); ++i) {
+    const auto it = id_of_point.find(surface_.points[i]);
+    if (it != id_of_point.end()) ids[i] = it->second;
+  }
+  return ids;
 }
 
 }  // namespace nbv::harness

@@ -57,6 +57,10 @@ class Reconstruction {
   // The fitted shapes with the surface points they were fitted to (for evaluation).
   std::vector<Detection> Detections() const;
 
+  // Per point of surface(), the id of the tracked shape whose cluster holds it; -1 for points in
+  // no cluster (clusters outside the size bounds).
+  std::vector<int> SurfaceClusterIds() const;
+
  private:
   mapping::TsdfMap tsdf_;
   mapping::OccupancyMap occupancy_;

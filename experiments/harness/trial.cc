@@ -1,25 +1,26 @@
 #include "experiments/harness/trial.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
+#include <unordered_map>
 #include <utility>
 
 #include "core/common/rng.h"
 #include "core/common/timer.h"
-#include "core/config/json_writer.h"
+#include "core/config/csv_archive.h"
+#include "core/config/json_archive.h"
 #include "core/mapping/occupied_voxels.h"
 #include "core/metrics/statistics.h"
-#include "core/perception/depth_to_cloud.h"
-#include "core/perception/fruit_mask.h"
 #include "core/planning/planners.h"
 #include "experiments/harness/atomic_file.h"
 #include "experiments/harness/evaluation.h"
 #include "experiments/harness/format.h"
 #include "experiments/harness/ply_io.h"
 #include "experiments/harness/provenance.h"
-#include "sim/renderer.h"
-#include "sim/rgbd_sensor.h"
+#include "experiments/harness/view_pipeline.h"
 #include "sim/world.h"
 
 namespace nbv::harness {
@@ -27,16 +28,38 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void Record(const Evaluation& evaluation, ViewRecord* row) {
-  const EvaluationSummary& s = evaluation.summary;
+void Record(const EvaluationSummary& s, ViewRecord* row) {
   row->detected = s.detected;
   row->fruits = s.fruits;
   row->mean_accuracy_fitted = s.mean_accuracy_fitted;
   row->mean_accuracy_mesh = s.mean_accuracy_mesh;
-  row->mean_center_error_mm = s.mean_center_error_m * 1e3;
+  row->mean_center_error_mm.reset();
+  if (s.mean_center_error_m) row->mean_center_error_mm = *s.mean_center_error_m * 1e3;
   row->chamfer_reconstruction_to_truth_mm = s.mean_chamfer_reconstruction_to_truth_mm;
   row->chamfer_truth_to_reconstruction_mm = s.mean_chamfer_truth_to_reconstruction_mm;
   row->chamfer_mean_mm = s.mean_chamfer_mm;
+}
+
+TrialMetrics Metrics(const EvaluationSummary& s) {
+  TrialMetrics m;
+  m.detected = s.detected;
+  m.fruits = s.fruits;
+  m.mean_accuracy_fitted = s.mean_accuracy_fitted;
+  m.mean_accuracy_mesh = s.mean_accuracy_mesh;
+  if (s.mean_center_error_m) m.mean_center_error_mm = *s.mean_center_error_m * 1e3;
+  m.chamfer_reconstruction_to_truth_mm = s.mean_chamfer_reconstruction_to_truth_mm;
+  m.chamfer_truth_to_reconstruction_mm = s.mean_chamfer_truth_to_reconstruction_mm;
+  m.chamfer_mean_mm = s.mean_chamfer_mm;
+  return m;
+}
+
+std::optional<double> MeanOf(const std::vector<double>& values) {
+  if (values.empty()) return std::nullopt;
+  return metrics::ComputeMeanSe(values).mean;
+}
+std::optional<double> MedianOf(const std::vector<double>& values) {
+  if (values.empty()) return std::nullopt;
+  return metrics::Median(values);
 }
 
 // Targets of exploration and ROI sampling: the workspace's footprint, from the floor up (the
@@ -56,29 +79,87 @@ planning::Viewpoint ExecutedView(const Pose& T_W_C) {
   return v;
 }
 
+void CountFailure(const MovePlan& move, MotionFailures* failures) {
+  if (move.outcome == MoveOutcome::kUnreachable) {
+    ++failures->unreachable;
+    return;
+  }
+  switch (move.plan.outcome) {
+    case motion::PlanOutcome::kStartInvalid:
+      ++failures->start_invalid;
+      break;
+    case motion::PlanOutcome::kGoalInvalid:
+      ++failures->goal_invalid;
+      break;
+    case motion::PlanOutcome::kNoPath:
+      ++failures->no_path;
+      break;
+    case motion::PlanOutcome::kInvalidInput:
+    case motion::PlanOutcome::kSolved:
+      ++failures->invalid_input;
+      break;
+  }
+}
+
+// The rows of shapes.csv: every shape with a usable fit.
+std::vector<ShapeRecord> ShapeRecords(const std::vector<completion::TrackedShape>& shapes,
+                                      const Evaluation& evaluation,
+                                      const std::vector<Detection>& detections) {
+  std::unordered_map<int, int> fruit_of_shape;
+  for (const FruitEvaluation& e : evaluation.fruits) {
+    if (e.matched)
+      fruit_of_shape[detections[static_cast<size_t>(e.detection)].shape_id] = e.fruit_id;
+  }
+  std::vector<ShapeRecord> rows;
+  for (const completion::TrackedShape& shape : shapes) {
+    if (!shape.has_fit) continue;
+    const Superellipsoid& s = shape.shape;
+    ShapeRecord r;
+    r.shape_id = shape.id;
+    r.active = shape.active;
+    r.fit_outcome = completion::FitOutcomeName(shape.outcome);
+    const Eigen::Vector3d t = s.T_W_S.translation();
+    r.center_x_m = t.x();
+    r.center_y_m = t.y();
+    r.center_z_m = t.z();
+    r.a_m = s.semi_axes_m.x();
+    r.b_m = s.semi_axes_m.y();
+    r.c_m = s.semi_axes_m.z();
+    r.e1 = s.e1;
+    r.e2 = s.e2;
+    const Eigen::Quaterniond q(s.T_W_S.linear());
+    r.qw = q.w();
+    r.qx = q.x();
+    r.qy = q.y();
+    r.qz = q.z();
+    r.volume_ml = s.Volume() * 1e6;
+    r.points = static_cast<int>(shape.points_W.size());
+    r.missing_points = shape.missing.num_missing;
+    const auto it = fruit_of_shape.find(shape.id);
+    if (it != fruit_of_shape.end()) r.matched_fruit_id = it->second;
+    rows.push_back(r);
+  }
+  return rows;
+}
+
 }  // namespace
 
-std::string ViewsCsv(const std::vector<ViewRecord>& views) {
-  std::string csv =
-      "view,plan_length_s,trajectory_s,branch,sampled,kept,attempts,x_m,y_m,z_m,contacts,"
-      "detected,fruits,mean_accuracy_fitted,mean_accuracy_mesh,mean_center_error_mm,"
-      "chamfer_reconstruction_to_truth_mm,chamfer_truth_to_reconstruction_mm,chamfer_mean_mm,"
-      "planning_ms,motion_planning_ms,render_ms,mapping_ms\n";
-  for (const ViewRecord& r : views) {
-    csv += std::to_string(r.view) + "," + Fixed(r.plan_length_s, 4) + "," +
-           Fixed(r.trajectory_s, 4) + "," + r.branch + "," + std::to_string(r.sampled) + "," +
-           std::to_string(r.kept) + "," + std::to_string(r.attempts) + "," +
-           Fixed(r.camera_W.x(), 4) + "," + Fixed(r.camera_W.y(), 4) + "," +
-           Fixed(r.camera_W.z(), 4) + "," + std::to_string(r.contacts) + "," +
-           std::to_string(r.detected) + "," + std::to_string(r.fruits) + "," +
-           Fixed(r.mean_accuracy_fitted, 4) + "," + Fixed(r.mean_accuracy_mesh, 4) + "," +
-           Fixed(r.mean_center_error_mm, 2) + "," + Fixed(r.chamfer_reconstruction_to_truth_mm, 3) +
-           "," + Fixed(r.chamfer_truth_to_reconstruction_mm, 3) + "," +
-           Fixed(r.chamfer_mean_mm, 3) + "," + Fixed(r.planning_ms, 2) + "," +
-           Fixed(r.motion_planning_ms, 2) + "," + Fixed(r.render_ms, 2) + "," +
-           Fixed(r.mapping_ms, 2) + "\n";
-  }
-  return csv;
+TrialFault FaultFromEnvironment(const std::string& trial_id) {
+  TrialFault fault;
+  const char* value = std::getenv("NBVSC_FAULT");
+  if (value == nullptr) return fault;
+  const std::string text(value);
+  const size_t first = text.find(':');
+  const size_t last = text.rfind(':');
+  if (first == std::string::npos || last == first) return fault;
+  const std::string kind = text.substr(0, first);
+  const std::string id = text.substr(first + 1, last - first - 1);
+  if (id != "*" && id != trial_id) return fault;
+  const int view = std::atoi(text.c_str() + last + 1);
+  if (kind == "abort") fault.kind = TrialFault::Kind::kAbort;
+  if (kind == "throw") fault.kind = TrialFault::Kind::kThrow;
+  fault.view = view;
+  return fault;
 }
 
 TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
@@ -91,204 +172,211 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
     throw std::runtime_error(options.out_dir + ": cannot create directory: " + error.message());
   }
 
-  const auto world = sim::World::Create(scenario);
-  auto renderer = sim::Renderer::Create(*world);
-  sim::RgbdSensor sensor(*world, *renderer);
-  const std::vector<FruitTruth> truth =
-      MakeFruitTruth(*world, config.reconstruction.completion.fit);
-  Reconstruction reconstruction(config.reconstruction);
-  ArmMotion arm(*world, config.motion);
-  // One n_min drives both when a shape enters planning and NBV-SC's IG_missing.
-  planning::PlannerConfig planner_config = config.planner;
-  planner_config.nbvsc.n_min = config.reconstruction.completion.missing.min_missing;
-  const std::unique_ptr<planning::ViewpointPlanner> planner = planning::MakePlanner(planner_config);
-  const motion::SelfFilter self_filter(world->robot(), config.self_filter);
-  const sim::ScenarioConfig& sc = scenario.config;
-  Rng sensor_rng(DeriveSeed(options.seed, "sensor"));
-  Rng planner_rng(DeriveSeed(options.seed, "planner"));
-  Rng reach_rng(DeriveSeed(options.seed, "reachability"));
-  Rng motion_rng(DeriveSeed(options.seed, "motion"));
-
   TrialResult result;
-  std::vector<planning::Viewpoint> past;
-  Eigen::VectorXd q = world->HomeJoints();
-  double plan_length_s = 0.0;
-  int consecutive_failures = 0;
-  Evaluation evaluation;
-  ViewRecord pending;  // how the robot got to the next view
-  bool sense = true;
-  const Eigen::AlignedBox3d workspace(sc.workspace.min_m, sc.workspace.max_m);
-  const Eigen::AlignedBox3d sampling_box = SamplingBox(sc.workspace);
+  TrialSummary summary;
+  summary.trial_id = options.trial_id;
+  summary.config_hash = options.config_hash;
+  summary.scenario = scenario.config.name;
+  summary.scenario_path = options.scenario_path;
+  summary.planner = planning::MakePlanner(config.planner)->name();
+  summary.seed = options.seed;
+  summary.config = config;
+  summary.scenario_config = scenario.config;
+  std::unique_ptr<sim::World> world;
+  std::unique_ptr<ViewPipeline> pipeline;
+  try {
+    world = sim::World::Create(scenario);
+    pipeline = std::make_unique<ViewPipeline>(*world, config.reconstruction, config.self_filter);
+    summary.renderer = pipeline->renderer().Description();
+    const Reconstruction& reconstruction = pipeline->reconstruction();
+    ArmMotion arm(*world, config.motion);
+    // One n_min drives both when a shape enters planning and NBV-SC's IG_missing.
+    planning::PlannerConfig planner_config = config.planner;
+    planner_config.nbvsc.n_min = config.reconstruction.completion.missing.min_missing;
+    const std::unique_ptr<planning::ViewpointPlanner> planner =
+        planning::MakePlanner(planner_config);
+    const sim::ScenarioConfig& sc = scenario.config;
+    Rng sensor_rng(DeriveSeed(options.seed, "sensor"));
+    Rng planner_rng(DeriveSeed(options.seed, "planner"));
+    Rng reach_rng(DeriveSeed(options.seed, "reachability"));
+    Rng motion_rng(DeriveSeed(options.seed, "motion"));
 
-  while (true) {
-    const Pose T_W_C = world->CameraPose(q);
-    if (sense) {
-      ViewRecord row = pending;
-      row.view = static_cast<int>(result.views.size());
-      row.plan_length_s = plan_length_s;
-      row.camera_W = T_W_C.translation();
-      Stopwatch stopwatch;
-      // The rendered robot stands where the arm is, so that the camera sees it (and the self-filter
-      // removes it) there, not at the renderer's initial home pose.
-      renderer->SetJoints(q);
-      const sim::RgbdFrame frame = sensor.Capture(T_W_C, sensor_rng);
-      row.render_ms = stopwatch.ElapsedMs();
-      stopwatch.Restart();
-      const MaskImage mask = perception::FruitMask(frame.rgb, sc.fruit_mask);
-      const PointCloud cloud =
-          self_filter
-              .Apply(q, perception::DepthToCloud(frame.depth, frame.intrinsics, T_W_C,
-                                                 sc.camera.min_range_m, sc.camera.max_range_m,
-                                                 nullptr, &mask))
-              .cloud_W;
-      reconstruction.AddView(cloud, T_W_C, plan_length_s);
-      row.mapping_ms = stopwatch.ElapsedMs();
-      evaluation = Evaluate(truth, reconstruction.Detections());
-      Record(evaluation, &row);
-      past.push_back(ExecutedView(T_W_C));
-      result.views.push_back(row);
-      WriteTextFile((dir / "views.csv").string(), ViewsCsv(result.views));
-      if (options.progress) options.progress(row, config);
-      // The perceived obstacles for the motion planner (not viewpoint planning time).
-      // Cells the arm touches where it stands are dropped: they cannot keep it from leaving.
-      result.cleared_cells +=
-          arm.SetOccupied(mapping::OccupiedVoxels(reconstruction.occupancy()), q);
-    }
+    std::vector<planning::Viewpoint> past;
+    Eigen::VectorXd q = world->HomeJoints();
+    double plan_length_s = 0.0;
+    int consecutive_failures = 0;
+    ViewRecord pending;  // how the robot got to the next view
+    bool sense = true;
+    const Eigen::AlignedBox3d workspace(sc.workspace.min_m, sc.workspace.max_m);
+    const Eigen::AlignedBox3d sampling_box = SamplingBox(sc.workspace);
 
-    // Plan: from "map updated" to "ranked candidate list ready".
-    planning::PlanningInput input;
-    input.map = &reconstruction.occupancy();
-    input.shapes = &reconstruction.tracker().shapes();
-    input.T_W_camera = T_W_C;
-    input.past = past;
-    input.workspace_W = workspace;
-    input.sampling_box_W = sampling_box;
-    input.reachable = [&](const Pose& T_W_candidate) {
-      return arm.Reach(T_W_candidate, q, reach_rng).reachable();
-    };
-    Stopwatch planning_watch;
-    const planning::PlanningOutput plan = planner->Plan(input, planner_rng);
-    const double planning_ms = planning_watch.ElapsedMs();
-    result.planning_ms.push_back(planning_ms);
-    if (plan.branch == planning::Branch::kTargeted)
-      result.targeted_planning_ms.push_back(planning_ms);
-
-    // Move: best-first until one candidate executes.
-    Stopwatch motion_watch;
-    int attempts = 0;
-    bool moved = false;
-    bool over_budget = false;
-    for (const planning::Viewpoint& candidate : plan.ranked) {
-      if (config.max_motion_attempts > 0 && attempts >= config.max_motion_attempts) break;
-      ++attempts;
-      const MovePlan move = arm.PlanTo(candidate.T_W_C, q, motion_rng);
-      if (!move.planned()) {
-        ++result.motion_failures[move.outcome == MoveOutcome::kUnreachable
-                                     ? "unreachable"
-                                     : motion::PlanOutcomeName(move.plan.outcome)];
-        result.last_motion_failure = move.reason;
-        continue;
+    while (true) {
+      const Pose T_W_C = world->CameraPose(q);
+      if (sense) {
+        ViewRecord row = pending;
+        row.view = static_cast<int>(result.views.size());
+        row.plan_length_s = plan_length_s;
+        row.x_m = T_W_C.translation().x();
+        row.y_m = T_W_C.translation().y();
+        row.z_m = T_W_C.translation().z();
+        const SensedView sensed = pipeline->Sense(q, T_W_C, plan_length_s, sensor_rng);
+        row.render_ms = sensed.render_ms;
+        row.mapping_ms = sensed.mapping_ms;
+        Record(pipeline->evaluation().summary, &row);
+        row.clusters = static_cast<int>(reconstruction.tracker().shapes().size());
+        row.active_shapes = 0;
+        for (const auto& shape : reconstruction.tracker().shapes())
+          row.active_shapes += shape.active;
+        past.push_back(ExecutedView(T_W_C));
+        result.views.push_back(row);
+        WriteTextFile((dir / "views.csv").string(), config::ToCsv(result.views));
+        if (options.progress) options.progress(row, config);
+        if (options.fault.kind != TrialFault::Kind::kNone && row.view == options.fault.view) {
+          if (options.fault.kind == TrialFault::Kind::kAbort) std::abort();
+          throw std::runtime_error("injected fault (NBVSC_FAULT) at view " +
+                                   std::to_string(row.view));
+        }
+        // The perceived obstacles for the motion planner (not viewpoint planning time).
+        // Cells the arm touches where it stands are dropped: they cannot keep it from leaving.
+        result.cleared_cells +=
+            arm.SetOccupied(mapping::OccupiedVoxels(reconstruction.occupancy()), q);
       }
-      const double duration_s = move.trajectory.duration_s();
-      if (plan_length_s + duration_s > config.budget_s) {
-        over_budget = true;
+
+      // Plan: from "map updated" to "ranked candidate list ready".
+      planning::PlanningInput input;
+      input.map = &reconstruction.occupancy();
+      input.shapes = &reconstruction.tracker().shapes();
+      input.T_W_camera = T_W_C;
+      input.past = past;
+      input.workspace_W = workspace;
+      input.sampling_box_W = sampling_box;
+      input.reachable = [&](const Pose& T_W_candidate) {
+        return arm.Reach(T_W_candidate, q, reach_rng).reachable();
+      };
+      Stopwatch planning_watch;
+      const planning::PlanningOutput plan = planner->Plan(input, planner_rng);
+      const double planning_ms = planning_watch.ElapsedMs();
+      result.planning_ms.push_back(planning_ms);
+      if (plan.branch == planning::Branch::kTargeted)
+        result.targeted_planning_ms.push_back(planning_ms);
+
+      // Move: best-first until one candidate executes.
+      Stopwatch motion_watch;
+      int attempts = 0;
+      bool moved = false;
+      bool over_budget = false;
+      for (const planning::Viewpoint& candidate : plan.ranked) {
+        if (config.max_motion_attempts > 0 && attempts >= config.max_motion_attempts) break;
+        ++attempts;
+        const MovePlan move = arm.PlanTo(candidate.T_W_C, q, motion_rng);
+        if (!move.planned()) {
+          CountFailure(move, &result.motion_failures);
+          result.last_motion_failure = move.reason;
+          continue;
+        }
+        const double duration_s = move.trajectory.duration_s();
+        if (plan_length_s + duration_s > config.budget_s) {
+          over_budget = true;
+          break;
+        }
+        const double motion_ms = motion_watch.ElapsedMs();
+        const sim::ExecutionResult executed = arm.Execute(move.trajectory);
+        plan_length_s += duration_s;
+        q = executed.final_joints;
+        result.contacts += executed.contact_events;
+        pending = ViewRecord();
+        pending.trajectory_s = duration_s;
+        pending.planning_ms = planning_ms;
+        pending.motion_planning_ms = motion_ms;
+        pending.branch = planning::BranchName(plan.branch);
+        pending.sampled = plan.sampled;
+        pending.kept = plan.kept;
+        pending.attempts = attempts;
+        pending.contacts = executed.contact_events;
+        if (candidate.shape_index >= 0) {
+          const completion::TrackedShape& target =
+              (*input.shapes)[static_cast<size_t>(candidate.shape_index)];
+          pending.target_shape_id = target.id;
+          pending.target_missing_points = target.missing.num_missing;
+        }
+        moved = true;
         break;
       }
-      const double motion_ms = motion_watch.ElapsedMs();
-      const sim::ExecutionResult executed = arm.Execute(move.trajectory);
-      plan_length_s += duration_s;
-      q = executed.final_joints;
-      result.contacts += executed.contact_events;
-      pending = ViewRecord();
-      pending.trajectory_s = duration_s;
-      pending.planning_ms = planning_ms;
-      pending.motion_planning_ms = motion_ms;
-      pending.branch = planning::BranchName(plan.branch);
-      pending.sampled = plan.sampled;
-      pending.kept = plan.kept;
-      pending.attempts = attempts;
-      pending.contacts = executed.contact_events;
-      moved = true;
-      break;
-    }
-    if (over_budget) {
-      result.end_reason =
-          "budget: the next trajectory would exceed " + Fixed(config.budget_s, 1) + " s";
-      break;
-    }
-    if (moved) {
-      consecutive_failures = 0;
-      sense = true;
-      continue;
-    }
-    ++result.failed_iterations;
-    sense = false;
-    if (++consecutive_failures >= config.max_consecutive_failures) {
-      result.end_reason =
-          "no executable viewpoint in " + std::to_string(config.max_consecutive_failures) +
-          " iterations in a row (last: " +
-          (plan.ranked.empty() ? "no candidate: " + plan.note
-                               : std::to_string(attempts) + " candidates failed, the last with " +
-                                     result.last_motion_failure) +
-          ")";
-      break;
-    }
-  }
-  result.plan_length_s = plan_length_s;
-
-  WriteTextFile((dir / "fruits.csv").string(), FruitsCsv(evaluation, truth, *world));
-  if (config.write_ply) {
-    WritePly((dir / "tsdf_surface.ply").string(), reconstruction.surface());
-    PointCloud shapes;
-    for (const Detection& d : reconstruction.Detections()) {
-      for (const auto& p : d.shape.SampleSurface(500)) {
-        shapes.points.push_back(p);
-        shapes.colors.push_back({230, 120, 30});
+      if (over_budget) {
+        result.end_reason =
+            "budget: the next trajectory would exceed " + Fixed(config.budget_s, 1) + " s";
+        break;
+      }
+      if (moved) {
+        consecutive_failures = 0;
+        sense = true;
+        continue;
+      }
+      ++result.failed_iterations;
+      sense = false;
+      if (++consecutive_failures >= config.max_consecutive_failures) {
+        result.end_reason =
+            "no executable viewpoint in " + std::to_string(config.max_consecutive_failures) +
+            " iterations in a row (last: " +
+            (plan.ranked.empty() ? "no candidate: " + plan.note
+                                 : std::to_string(attempts) + " candidates failed, the last with " +
+                                       result.last_motion_failure) +
+            ")";
+        break;
       }
     }
-    WritePly((dir / "superellipsoids.ply").string(), shapes);
+    result.plan_length_s = plan_length_s;
+
+    const Evaluation& evaluation = pipeline->evaluation();
+    const std::vector<Detection> detections = reconstruction.Detections();
+    std::vector<int> shape_ids;
+    for (const Detection& d : detections) shape_ids.push_back(d.shape_id);
+    WriteTextFile((dir / "fruits.csv").string(),
+                  config::ToCsv(FruitRecords(evaluation, pipeline->truth(), *world, shape_ids)));
+    WriteTextFile(
+        (dir / "shapes.csv").string(),
+        config::ToCsv(ShapeRecords(reconstruction.tracker().shapes(), evaluation, detections)));
+    if (config.write_ply) {
+      const std::vector<int> clusters = reconstruction.SurfaceClusterIds();
+      WritePly((dir / "tsdf_surface.ply").string(), reconstruction.surface(), &clusters);
+      PointCloud shapes;
+      for (const Detection& d : detections) {
+        for (const auto& p : d.shape.SampleSurface(500)) {
+          shapes.points.push_back(p);
+          shapes.colors.push_back({230, 120, 30});
+        }
+      }
+      WritePly((dir / "superellipsoids.ply").string(), shapes);
+    }
+    summary.metrics = Metrics(evaluation.summary);
+  } catch (const std::exception& e) {
+    result.ok = false;
+    result.failure = e.what();
+    result.plan_length_s = result.views.empty() ? 0.0 : result.views.back().plan_length_s;
+    result.end_reason = "failed: " + result.failure;
+    if (pipeline) summary.metrics = Metrics(pipeline->evaluation().summary);
   }
   result.wall_time_s = wall.ElapsedMs() * 1e-3;
 
-  const EvaluationSummary& s = evaluation.summary;
-  config::JsonObject metrics;
-  metrics.Add("detected", s.detected);
-  metrics.Add("fruits", s.fruits);
-  metrics.Add("mean_accuracy_fitted", s.mean_accuracy_fitted);
-  metrics.Add("mean_accuracy_mesh", s.mean_accuracy_mesh);
-  metrics.Add("mean_center_error_mm", s.mean_center_error_m * 1e3);
-  metrics.Add("chamfer_reconstruction_to_truth_mm", s.mean_chamfer_reconstruction_to_truth_mm);
-  metrics.Add("chamfer_truth_to_reconstruction_mm", s.mean_chamfer_truth_to_reconstruction_mm);
-  metrics.Add("chamfer_mean_mm", s.mean_chamfer_mm);
-  config::JsonObject timing;
-  timing.Add("planning_mean_ms", metrics::ComputeMeanSe(result.planning_ms).mean);
-  timing.Add("planning_median_ms", metrics::Median(result.planning_ms));
-  timing.Add("targeted_planning_median_ms", metrics::Median(result.targeted_planning_ms));
-  timing.Add("targeted_iterations", static_cast<int>(result.targeted_planning_ms.size()));
-  timing.Add("planning_iterations", static_cast<int>(result.planning_ms.size()));
-  config::JsonObject summary;
-  summary.Add("scenario", sc.name);
-  summary.Add("scenario_path", options.scenario_path);
-  summary.Add("planner", planner->name());
-  summary.Add("seed", options.seed);
-  summary.Add("end_reason", result.end_reason);
-  summary.Add("views", static_cast<int>(result.views.size()));
-  summary.Add("plan_length_s", result.plan_length_s);
-  summary.Add("failed_iterations", result.failed_iterations);
-  summary.Add("contacts", result.contacts);
-  summary.Add("cleared_cells", result.cleared_cells);
-  config::JsonObject failures;
-  for (const auto& [cause, count] : result.motion_failures) failures.Add(cause, count);
-  summary.Add("motion_failures", failures);
-  summary.Add("metrics", metrics);
-  summary.Add("timing", timing);
-  summary.Add("wall_time_s", result.wall_time_s);
-  summary.Add("peak_rss_mb", PeakRssMb());
-  summary.Add("renderer", renderer->Description());
-  summary.Add("provenance", ToJsonObject(GatherProvenance()));
-  summary.Add("config", config::ToJsonObject(config));
-  summary.Add("scenario_config", config::ToJsonObject(sc));
-  WriteTextFile((dir / "summary.json").string(), summary.Text() + "\n");
+  summary.status = result.ok ? "ok" : "failed";
+  summary.failure = result.failure;
+  summary.end_reason = result.end_reason;
+  summary.views = static_cast<int>(result.views.size());
+  summary.plan_length_s = result.plan_length_s;
+  summary.failed_iterations = result.failed_iterations;
+  summary.contacts = result.contacts;
+  summary.cleared_cells = result.cleared_cells;
+  summary.motion_failures = result.motion_failures;
+  summary.timing.planning_mean_ms = MeanOf(result.planning_ms);
+  summary.timing.planning_median_ms = MedianOf(result.planning_ms);
+  summary.timing.targeted_planning_mean_ms = MeanOf(result.targeted_planning_ms);
+  summary.timing.targeted_planning_median_ms = MedianOf(result.targeted_planning_ms);
+  summary.timing.planning_iterations = static_cast<int>(result.planning_ms.size());
+  summary.timing.targeted_iterations = static_cast<int>(result.targeted_planning_ms.size());
+  summary.wall_time_s = result.wall_time_s;
+  summary.peak_rss_mb = PeakRssMb();
+  summary.provenance = GatherProvenance();
+  WriteTextFile((dir / "summary.json").string(), config::ToJson(summary) + "\n");
   return result;
 }
 

@@ -1,5 +1,7 @@
 #include "experiments/harness/provenance.h"
 
+#include "core/config/json_archive.h"
+
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -113,7 +115,7 @@ TEST(ProvenanceTest, PeakRssIsPositive) {
 TEST(ProvenanceTest, JsonIsWellFormedAndHasTheKeys) {
   const Provenance p = GatherProvenance();
   for (const int indent : {0, 2}) {
-    const std::string json = ToJsonObject(p).Text(indent);
+    const std::string json = config::ToJson(p, indent);
     std::string why;
     EXPECT_TRUE(BalancedJson(json, &why)) << why << "\n" << json;
     for (const char* key :

@@ -107,18 +107,24 @@ TEST(EvaluationTest, MatchesDetectionsAndComputesAccuracyAndChamfer) {
   EXPECT_NEAR(e.fruits[1].accuracy_fitted, 0.9, 1e-9);
   EXPECT_NEAR(e.fruits[1].accuracy_mesh, 0.75, 1e-9);
   EXPECT_NEAR(e.fruits[1].chamfer_reconstruction_to_truth_mm, 2.0, 1e-6);
-  EXPECT_NEAR(e.summary.mean_accuracy_fitted, 0.9, 1e-9);
+  ASSERT_TRUE(e.summary.mean_accuracy_fitted.has_value());
+  EXPECT_NEAR(*e.summary.mean_accuracy_fitted, 0.9, 1e-9);
 }
 
-TEST(EvaluationTest, NothingDetectedGivesZeroMeansNotNan) {
+TEST(EvaluationTest, NothingDetectedGivesNoMeansRatherThanAPerfectScore) {
   std::vector<Eigen::Vector3d> samples = {{0, 0, 0}};
   std::vector<FruitTruth> truth(1);
   truth[0].surface_samples_W = &samples;
   truth[0].fitted_volume_m3 = truth[0].mesh_volume_m3 = 1e-4;
   const Evaluation e = Evaluate(truth, {});
   EXPECT_EQ(e.summary.detected, 0);
-  EXPECT_EQ(e.summary.mean_accuracy_fitted, 0.0);
-  EXPECT_EQ(e.summary.mean_chamfer_mm, 0.0);
+  EXPECT_FALSE(e.summary.mean_accuracy_fitted.has_value())
+      << "no detection has no accuracy, got " << *e.summary.mean_accuracy_fitted;
+  EXPECT_FALSE(e.summary.mean_center_error_m.has_value())
+      << "no detection has no centre error; 0 would read as perfect";
+  EXPECT_FALSE(e.summary.mean_chamfer_reconstruction_to_truth_mm.has_value())
+      << "no detection has no Chamfer; 0 mm would read as perfect";
+  EXPECT_FALSE(e.summary.mean_chamfer_mm.has_value());
 }
 
 }  // namespace
