@@ -27,7 +27,11 @@ nbv_add_test(sim_test
     sim/reachability_scenario_test.cc
   DEPS nbv_sim mujoco::mujoco)
 nbv_add_test(harness_test SOURCES harness/cli_test.cc harness/reconstruction_test.cc harness/provenance_test.cc
-  harness/trial_test.cc DEPS nbv_harness)
+  harness/trial_test.cc harness/experiment_test.cc harness/records_test.cc harness/runner_test.cc
+  DEPS nbv_harness)
+# The runner tests run the nbvsc binary as a user does.
+add_dependencies(harness_test nbvsc)
+target_compile_definitions(harness_test PRIVATE NBVSC_BINARY="$<TARGET_FILE:nbvsc>")
 
 # Dependency rules of DESIGN.md, checked on every test run.
 add_test(NAME lint.include_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint_includes.sh

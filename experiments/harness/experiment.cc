@@ -183,7 +183,10 @@ Manifest ExpandExperiment(const std::string& path) {
       return ResolveTrial(scenario_paths[s], experiment.planners[p], seed,
                           ExactText(experiment.budget_s), overrides);
     } catch (const InputError& e) {
-      const std::string what = e.what();
+      std::string what = e.what();
+      // The trial config has no file: the override's own key path says it all.
+      const std::string no_file = "<trial defaults> (--set): ";
+      if (what.rfind(no_file, 0) == 0) what = what.substr(no_file.size());
       // Which key of the experiment caused it: the planner, a grid value, an override or the
       // scenario file itself.
       if (what.find("planner.type") != std::string::npos) {

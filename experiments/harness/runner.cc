@@ -98,7 +98,8 @@ void CheckOutputFolder(const RunnerOptions& options, const Manifest& manifest) {
       return;
     }
     if (Signature(old) == Signature(manifest) || options.force) return;
-    std::map<std::string, std::string> old_hash(Signature(old).begin(), Signature(old).end());
+    const auto old_signature = Signature(old);
+    const std::map<std::string, std::string> old_hash(old_signature.begin(), old_signature.end());
     std::string first;
     int differing = 0;
     for (const TrialSpec& t : manifest.trials) {
