@@ -7,8 +7,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/config/csv_archive.h"
+#include "core/config/json_archive.h"
+#include "experiments/harness/experiment.h"
 #include "experiments/harness/image_io.h"
 #include "experiments/harness/ply_io.h"
+#include "experiments/harness/records.h"
+#include "tests/harness/temp_dir.h"
 
 namespace nbv::harness {
 namespace {
@@ -25,6 +30,13 @@ CliRun Cli(const std::vector<std::string>& args) {
   std::ostringstream out, err;
   const int code = RunCli(args, out, err);
   return {code, out.str(), err.str()};
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 std::string Repo(const std::string& relative) {
@@ -53,19 +65,21 @@ TEST(CliTest, MissingRequiredOptionIsNamed) {
 }
 
 TEST(CliTest, BadScenarioFailsWithFileLineAndKey) {
-  const std::string path = "/tmp/nbvsc_cli_bad.yaml";
+  const std::string tmp = testing::MakeTempDir("cli_bad");
+  const std::string path = tmp + "/bad.yaml";
   std::ofstream(path) << "name: bad\ncamera:\n  width: wide\n";
-  const CliRun run = Cli({"render", "--scenario", path, "--out", "/tmp/nbvsc_cli_unused"});
+  const CliRun run = Cli({"render", "--scenario", path, "--out", tmp + "/unused"});
   EXPECT_EQ(run.code, 2);
-  EXPECT_EQ(run.err,
-            "nbvsc render: /tmp/nbvsc_cli_bad.yaml:3:10: camera.width: expected an "
-            "integer, got 'wide'\n");
-  EXPECT_FALSE(fs::exists("/tmp/nbvsc_cli_unused")) << "nothing is written for bad input";
+  EXPECT_EQ(run.err, "nbvsc render: " + path +
+                         ":3:10: camera.width: expected an "
+                         "integer, got 'wide'\n");
+  EXPECT_FALSE(fs::exists(tmp + "/unused")) << "nothing is written for bad input";
 }
 
 TEST(CliTest, BadOverrideFailsBeforeAnyWork) {
   const CliRun run = Cli({"render", "--scenario", Repo("scenarios/scenario1.yaml"), "--set",
-                          "noise.gaussian.relative_sigma=-1", "--out", "/tmp/nbvsc_cli_unused2"});
+                          "noise.gaussian.relative_sigma=-1", "--out",
+                          testing::MakeTempDir("cli_unused") + "/out"});
   EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("(--set): noise.gaussian.relative_sigma = -1; violated: in [0, 0.1]"),
             std::string::npos)
@@ -74,14 +88,13 @@ TEST(CliTest, BadOverrideFailsBeforeAnyWork) {
 
 TEST(CliTest, WrongJointCountIsUsageError) {
   const CliRun run = Cli({"render", "--scenario", Repo("scenarios/scenario1.yaml"), "--joints",
-                          "0,0,0", "--out", "/tmp/nbvsc_cli_joints"});
+                          "0,0,0", "--out", testing::MakeTempDir("cli_joints") + "/out"});
   EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("--joints: expected 6 values"), std::string::npos) << run.err;
 }
 
 TEST(CliTest, RenderWritesEveryOutput) {
-  const std::string dir = "/tmp/nbvsc_cli_render";
-  fs::remove_all(dir);
+  const std::string dir = testing::MakeTempDir("cli_render");
   const CliRun run =
       Cli({"render", "--scenario", Repo("scenarios/scenario1.yaml"), "--seed", "3", "--out", dir});
   ASSERT_EQ(run.code, 0) << run.err;
@@ -127,8 +140,7 @@ std::vector<std::string> CsvLines(const std::string& path) {
 }
 
 TEST(CliTest, ReconstructWritesAViewRowPerViewAndAFruitRowPerFruit) {
-  const std::string dir = "/tmp/nbvsc_cli_reconstruct";
-  fs::remove_all(dir);
+  const std::string dir = testing::MakeTempDir("cli_reconstruct");
   const CliRun run = Cli({"reconstruct", "--scenario", Repo("scenarios/scenario1.yaml"), "--views",
                           Repo("tests/data/two_views.yaml"), "--out", dir});
   ASSERT_EQ(run.code, 0) << run.err;
@@ -151,14 +163,15 @@ TEST(CliTest, ReconstructWritesAViewRowPerViewAndAFruitRowPerFruit) {
 }
 
 TEST(CliTest, ReconstructRejectsABadViewsFile) {
-  const std::string path = "/tmp/nbvsc_cli_bad_views.yaml";
+  const std::string tmp = testing::MakeTempDir("cli_bad_views");
+  const std::string path = tmp + "/views.yaml";
   std::ofstream(path) << "views:\n  - {position_m: [0, 0, 1], look_at: [0, 1, 1]}\n";
   const CliRun run = Cli({"reconstruct", "--scenario", Repo("scenarios/scenario1.yaml"), "--views",
-                          path, "--out", "/tmp/nbvsc_cli_unused3"});
+                          path, "--out", tmp + "/unused"});
   EXPECT_EQ(run.code, 2);
-  EXPECT_EQ(run.err,
-            "nbvsc reconstruct: /tmp/nbvsc_cli_bad_views.yaml:2:29: views[0].look_at: "
-            "unknown key (did you mean 'look_at_m'?)\n");
+  EXPECT_EQ(run.err, "nbvsc reconstruct: " + path +
+                         ":2:29: views[0].look_at: "
+                         "unknown key (did you mean 'look_at_m'?)\n");
 }
 
 }  // namespace
@@ -168,23 +181,23 @@ namespace nbv::harness {
 namespace {
 
 TEST(CliTest, ReconstructRejectsABadConfigFile) {
-  const std::string path = "/tmp/nbvsc_cli_bad_reconstruction.yaml";
+  const std::string tmp = testing::MakeTempDir("cli_bad_config");
+  const std::string path = tmp + "/reconstruction.yaml";
   std::ofstream(path) << "completion:\n  max_fit_points: 5\n";
   const CliRun run =
       Cli({"reconstruct", "--scenario", Repo("scenarios/scenario1.yaml"), "--views",
-           Repo("tests/data/two_views.yaml"), "--config", path, "--out", "/tmp/nbvsc_cli_unused4"});
+           Repo("tests/data/two_views.yaml"), "--config", path, "--out", tmp + "/unused"});
   EXPECT_EQ(run.code, 2);
-  EXPECT_EQ(run.err,
-            "nbvsc reconstruct: /tmp/nbvsc_cli_bad_reconstruction.yaml:2:19: "
-            "completion.max_fit_points: must be 0 (all points) or at least 10\n");
+  EXPECT_EQ(run.err, "nbvsc reconstruct: " + path +
+                         ":2:19: "
+                         "completion.max_fit_points: must be 0 (all points) or at least 10\n");
 }
 
 // A side view of capsicum_plant_6 from 0.3 m in front of it: 8 IK solutions, a straight path.
 const char* kReachablePose = "0.25,0.25,0.5,0.70710678,-0.70710678,0,0";
 
 TEST(CliTest, MoveReportsIkPlanExecutionAndWritesTheOverview) {
-  const std::string dir = "/tmp/nbvsc_cli_move";
-  fs::remove_all(dir);
+  const std::string dir = testing::MakeTempDir("cli_move");
   const CliRun run = Cli({"move", "--scenario", Repo("scenarios/scenario1.yaml"), "--camera-pose",
                           kReachablePose, "--out", dir});
   ASSERT_EQ(run.code, 0) << run.out << run.err;
@@ -199,7 +212,7 @@ TEST(CliTest, MoveReportsIkPlanExecutionAndWritesTheOverview) {
 }
 
 TEST(CliTest, MoveToAnUnreachablePoseIsExitCodeThreeWithTheReason) {
-  const std::string dir = "/tmp/nbvsc_cli_move_unreachable";
+  const std::string dir = testing::MakeTempDir("cli_move_unreachable");
   const CliRun run = Cli({"move", "--scenario", Repo("scenarios/scenario1.yaml"), "--camera-pose",
                           "3,0.5,1,1,0,0,0", "--out", dir});
   EXPECT_EQ(run.code, 3) << run.out << run.err;
@@ -209,17 +222,69 @@ TEST(CliTest, MoveToAnUnreachablePoseIsExitCodeThreeWithTheReason) {
 
 TEST(CliTest, MoveRejectsMalformedCameraPoses) {
   const std::string scenario = Repo("scenarios/scenario1.yaml");
-  CliRun run = Cli({"move", "--scenario", scenario, "--camera-pose", "1,2,3", "--out", "/tmp/x"});
+  CliRun run = Cli({"move", "--scenario", scenario, "--camera-pose", "1,2,3", "--out",
+                    testing::MakeTempDir("cli_move_bad") + "/out"});
   EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("expected 7 values x,y,z,qw,qx,qy,qz, got 3"), std::string::npos)
       << run.err;
-  run = Cli({"move", "--scenario", scenario, "--camera-pose", "0,0,1,2,0,0,0", "--out", "/tmp/x"});
+  run = Cli({"move", "--scenario", scenario, "--camera-pose", "0,0,1,2,0,0,0", "--out",
+             testing::MakeTempDir("cli_move_bad") + "/out"});
   EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("unit length"), std::string::npos) << run.err;
   run = Cli({"move", "--scenario", scenario, "--camera-pose", kReachablePose, "--from", "0,0",
-             "--out", "/tmp/x"});
+             "--out", testing::MakeTempDir("cli_move_bad") + "/out"});
   EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("--from: expected 6 values"), std::string::npos) << run.err;
+}
+
+TEST(CliTest, ScenarioExportWritesTheGroundTruthOfEveryFruit) {
+  const std::string dir = testing::MakeTempDir("cli_export");
+  const CliRun run = Cli({"scenario", Repo("scenarios/scenario1.yaml"), "--export", dir});
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto truth = config::FromCsv<TruthRecord>(ReadText(dir + "/truth.csv"), dir + "/truth.csv");
+  ASSERT_EQ(truth.size(), 14u) << "the 14 fruits of scenario 1";
+  for (const TruthRecord& t : truth) {
+    const std::string stem = dir + "/fruit_" + std::to_string(t.fruit_id);
+    EXPECT_EQ(ReadPly(stem + "_surface.ply").size(), static_cast<size_t>(t.surface_samples));
+    EXPECT_GE(t.surface_samples, 2000) << "the Chamfer reference is dense";
+    EXPECT_TRUE(fs::exists(stem + "_mesh.ply")) << stem;
+    EXPECT_EQ(t.fit_outcome, "converged") << "fruit " << t.fruit_id;
+    // The superellipsoid fitted to the true surface sits on the fruit and has about its volume.
+    const Eigen::Vector3d c(t.center_x_m, t.center_y_m, t.center_z_m);
+    const Eigen::Vector3d f(t.fit_center_x_m, t.fit_center_y_m, t.fit_center_z_m);
+    EXPECT_LT((c - f).norm(), 0.01) << "fruit " << t.fruit_id;
+    EXPECT_NEAR(t.fit_volume_ml / t.mesh_volume_ml, 1.0, 0.15) << "fruit " << t.fruit_id;
+  }
+}
+
+TEST(CliTest, RunTrialRefusesAnIndexOutsideTheManifest) {
+  const std::string dir = testing::MakeTempDir("cli_run_trial");
+  ASSERT_EQ(Cli({"run", Repo("experiments/smoke.yaml"), "--out", dir, "--manifest-only"}).code, 0);
+  const CliRun run =
+      Cli({"run-trial", "--manifest", dir + "/manifest.json", "--index", "9", "--out", dir});
+  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(run.err, "nbvsc run-trial: --index 9: the manifest has 9 trials (0 to 8)\n");
+}
+
+TEST(CliTest, RunTrialRefusesATrialWhoseConfigNoLongerHasTheManifestsHash) {
+  const std::string dir = testing::MakeTempDir("cli_run_trial_hash");
+  ASSERT_EQ(Cli({"run", Repo("experiments/smoke.yaml"), "--out", dir, "--manifest-only"}).code, 0);
+  Manifest manifest = config::LoadJsonFile<Manifest>(dir + "/manifest.json");
+  manifest.trials[0].overrides.push_back("planner.alpha=0.3");  // as if a file had changed
+  std::ofstream(dir + "/edited.json") << config::ToJson(manifest);
+  const CliRun run =
+      Cli({"run-trial", "--manifest", dir + "/edited.json", "--index", "0", "--out", dir});
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("trial scenario1_nbvsc_s0 resolves to config hash"), std::string::npos)
+      << run.err;
+  EXPECT_FALSE(fs::exists(dir + "/trials/scenario1_nbvsc_s0")) << "nothing ran";
+}
+
+TEST(CliTest, RunRejectsABadJobCount) {
+  const CliRun run = Cli({"run", Repo("experiments/smoke.yaml"), "--out",
+                          testing::MakeTempDir("cli_run_jobs") + "/out", "-j", "0"});
+  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(run.err, "nbvsc run: --jobs expects a number from 1 to 1024, got 0\n");
 }
 
 }  // namespace

@@ -113,8 +113,8 @@ std::string ExpansionError(const std::string& body) {
 }
 
 std::string Valid(const std::string& replace_line, const std::string& with) {
-  std::string body = "name: bad\nscenarios: [" + Scenario1() +
-                     "]\nplanners: [nbvsc]\nseeds: [0]\nbudget_s: 5\n";
+  std::string body =
+      "name: bad\nscenarios: [" + Scenario1() + "]\nplanners: [nbvsc]\nseeds: [0]\nbudget_s: 5\n";
   const size_t at = body.find(replace_line);
   if (at != std::string::npos) body.replace(at, replace_line.size(), with);
   return body;
@@ -131,14 +131,15 @@ TEST(ExperimentTest, EmptySeedListIsRefused) {
 }
 
 TEST(ExperimentTest, MissingScenarioNamesItsLine) {
-  const std::string m =
-      ExpansionError("name: bad\nscenarios: [nowhere/scenario9.yaml]\nplanners: [rvp]\nseeds: "
-                     "[0]\n");
+  const std::string m = ExpansionError(
+      "name: bad\nscenarios: [nowhere/scenario9.yaml]\nplanners: [rvp]\nseeds: "
+      "[0]\n");
   EXPECT_NE(m.find(":2:13: scenarios[0]: no such scenario file: "), std::string::npos) << m;
 }
 
 TEST(ExperimentTest, OverrideOfAKeyTheTrialConfigLacksNamesItsLineAndKey) {
-  const std::string m = ExpansionError(Valid("budget_s: 5", "budget_s: 5\noverrides: [planner.vpd.min_vdp=0.2]"));
+  const std::string m =
+      ExpansionError(Valid("budget_s: 5", "budget_s: 5\noverrides: [planner.vpd.min_vdp=0.2]"));
   EXPECT_EQ(m.rfind(":6:13: overrides[0]: ", 0), 0u) << m;
   EXPECT_EQ(m, ":6:13: overrides[0]: planner.vpd.min_vdp: unknown key (did you mean 'min_vpd'?)");
 }
@@ -152,8 +153,7 @@ TEST(ExperimentTest, GridAxisOfAnUnknownKeyNamesItsLine) {
 
 TEST(ExperimentTest, UnknownExperimentKeyIsRefused) {
   const std::string m = ExpansionError(Valid("budget_s: 5", "budget: 5"));
-  EXPECT_NE(m.find(":5:1: budget: unknown key (did you mean 'budget_s'?)"), std::string::npos)
-      << m;
+  EXPECT_NE(m.find(":5:1: budget: unknown key (did you mean 'budget_s'?)"), std::string::npos) << m;
 }
 
 TEST(ExperimentTest, ValueOutOfRangeForTheTrialNamesTheOverride) {

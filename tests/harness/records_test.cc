@@ -81,8 +81,8 @@ TEST(RecordsTest, SummaryRoundTripsThroughJsonWithItsConfigs) {
   s.timing.planning_median_ms = 12.5;
   s.config.budget_s = 33.0;
   s.config.planner.vpd.min_vpd = 0.25;
-  s.scenario_config = sim::LoadScenario(std::string(NBV_SOURCE_DIR) + "/scenarios/scenario2.yaml")
-                          .config;
+  s.scenario_config =
+      sim::LoadScenario(std::string(NBV_SOURCE_DIR) + "/scenarios/scenario2.yaml").config;
   s.provenance.git_revision = "abc";
   s.provenance.ompl_version = "1.5.2";
   const std::string text = config::ToJson(s);

@@ -143,10 +143,12 @@ TEST(RunnerTest, SigkillMidExperimentThenRerunGivesTheUninterruptedResults) {
   EXPECT_FALSE(fs::exists(second + "/summary.json"))
       << "the second trial went on after its runner was killed";
 
-  ASSERT_EQ(RunToEnd(experiment, resumed, 1, dir + "/resumed.log"), 0) << Read(dir + "/resumed.log");
+  ASSERT_EQ(RunToEnd(experiment, resumed, 1, dir + "/resumed.log"), 0)
+      << Read(dir + "/resumed.log");
   const std::string log = Read(dir + "/resumed.log");
   EXPECT_NE(log.find("1 complete, 2 to run"), std::string::npos)
-      << "the complete trial is kept, the partial one rerun:\n" << log;
+      << "the complete trial is kept, the partial one rerun:\n"
+      << log;
   ExpectSameResults(reference, resumed);
 
   // A third run has nothing to do, and says so.
@@ -160,14 +162,14 @@ TEST(RunnerTest, CrashedTrialIsRecordedWithItsSignalAndARerunCompletesIt) {
   const std::string experiment = WriteTinyExperiment(dir);
   const std::string out = dir + "/out";
   const std::string crashing = "scenario1_rvp_s0";
-  EXPECT_EQ(RunToEnd(experiment, out, 2, dir + "/crash.log", "NBVSC_FAULT=abort:" + crashing + ":1"),
-            1)
-      << "the runner's exit code says that a trial failed:\n" << Read(dir + "/crash.log");
+  EXPECT_EQ(
+      RunToEnd(experiment, out, 2, dir + "/crash.log", "NBVSC_FAULT=abort:" + crashing + ":1"), 1)
+      << "the runner's exit code says that a trial failed:\n"
+      << Read(dir + "/crash.log");
   for (const StatusRecord& s : Status(out)) {
     EXPECT_EQ(s.status, s.id == crashing ? "failed" : "complete") << s.id << ": " << s.failure;
   }
-  const RunRecord run =
-      config::LoadJsonFile<RunRecord>(TrialDir(out, crashing) + "/run.json");
+  const RunRecord run = config::LoadJsonFile<RunRecord>(TrialDir(out, crashing) + "/run.json");
   EXPECT_EQ(run.status, "failed");
   EXPECT_EQ(run.signal, SIGABRT);
   EXPECT_EQ(run.signal_name, "SIGABRT");
@@ -182,8 +184,9 @@ TEST(RunnerTest, CrashedTrialIsRecordedWithItsSignalAndARerunCompletesIt) {
   EXPECT_NE(Read(dir + "/rerun.log").find("2 complete, 1 to run"), std::string::npos)
       << Read(dir + "/rerun.log");
   for (const StatusRecord& s : Status(out)) EXPECT_EQ(s.status, "complete") << s.id;
-  EXPECT_TRUE(IsComplete(TrialDir(out, crashing),
-                         config::LoadJsonFile<Manifest>(out + "/manifest.json").trials[1].config_hash));
+  EXPECT_TRUE(
+      IsComplete(TrialDir(out, crashing),
+                 config::LoadJsonFile<Manifest>(out + "/manifest.json").trials[1].config_hash));
 }
 
 TEST(RunnerTest, TrialThatThrowsWritesAFailedSummaryWithTheReason) {
