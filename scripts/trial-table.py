@@ -1,12 +1,20 @@
 #!/usr/bin/env python3
-"""Markdown table of trial summaries (summary.json files of `nbvsc trial`), one row per trial."""
+"""Markdown table of trial summaries, one row per trial.
+
+usage: trial-table.py DIR/trials/*/summary.json   (or any summary.json files of `nbvsc trial`)
+"""
 import json
 import sys
 
 
+def fmt(value, spec, scale=1.0, unit=""):
+    """A number with its format, or n/a for no data (null)."""
+    return "n/a" if value is None else (spec % (scale * value)) + unit
+
+
 def main(paths):
     if not paths:
-        print("usage: trial-table.py OUT/*/summary.json", file=sys.stderr)
+        print(__doc__.strip(), file=sys.stderr)
         return 2
     print("| scenario | planner | seed | views | detected | volume accuracy (fitted / mesh) "
           "| Chamfer r→t / t→r mm | planning median ms (targeted) | contacts | wall s | end |")
@@ -15,13 +23,16 @@ def main(paths):
         with open(path) as f:
             s = json.load(f)
         m, t = s["metrics"], s["timing"]
-        targeted = (" (%.1f)" % t["targeted_planning_median_ms"]) if t["targeted_iterations"] else ""
+        targeted = (" (%s)" % fmt(t["targeted_planning_median_ms"], "%.1f")
+                    if t["targeted_iterations"] else "")
         end = "budget" if s["end_reason"].startswith("budget") else s["end_reason"]
-        print("| %s | %s | %d | %d | %d / %d | %.1f %% / %.1f %% | %.2f / %.2f | %.1f%s | %d | %.1f | %s |" % (
+        print("| %s | %s | %d | %d | %d / %d | %s / %s | %s / %s | %s%s | %d | %.1f | %s |" % (
             s["scenario"], s["planner"], s["seed"], s["views"], m["detected"], m["fruits"],
-            100 * m["mean_accuracy_fitted"], 100 * m["mean_accuracy_mesh"],
-            m["chamfer_reconstruction_to_truth_mm"], m["chamfer_truth_to_reconstruction_mm"],
-            t["planning_median_ms"], targeted, s["contacts"], s["wall_time_s"], end))
+            fmt(m["mean_accuracy_fitted"], "%.1f", 100, " %"),
+            fmt(m["mean_accuracy_mesh"], "%.1f", 100, " %"),
+            fmt(m["chamfer_reconstruction_to_truth_mm"], "%.2f"),
+            fmt(m["chamfer_truth_to_reconstruction_mm"], "%.2f"),
+            fmt(t["planning_median_ms"], "%.1f"), targeted, s["contacts"], s["wall_time_s"], end))
     return 0
 
 

@@ -34,7 +34,7 @@ Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Dete
   evaluation.fruits.resize(truth.size());
   for (size_t i = 0; i < truth.size(); ++i) evaluation.fruits[i].fruit_id = truth[i].id;
 
-  EvaluationSummary& s = evaluation.summary;
+  EvaluationMetrics& s = evaluation.summary;
   s.fruits = static_cast<int>(truth.size());
   int chamfers = 0;
   double sum_fitted = 0.0, sum_mesh = 0.0, sum_center = 0.0;
@@ -69,12 +69,12 @@ Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Dete
   if (s.detected > 0) {
     s.mean_accuracy_fitted = sum_fitted / s.detected;
     s.mean_accuracy_mesh = sum_mesh / s.detected;
-    s.mean_center_error_m = sum_center / s.detected;
+    s.mean_center_error_mm = sum_center * 1e3 / s.detected;
   }
   if (chamfers > 0) {
-    s.mean_chamfer_reconstruction_to_truth_mm = sum_r2t / chamfers;
-    s.mean_chamfer_truth_to_reconstruction_mm = sum_t2r / chamfers;
-    s.mean_chamfer_mm = sum_mean / chamfers;
+    s.chamfer_reconstruction_to_truth_mm = sum_r2t / chamfers;
+    s.chamfer_truth_to_reconstruction_mm = sum_t2r / chamfers;
+    s.chamfer_mean_mm = sum_mean / chamfers;
   }
   return evaluation;
 }

@@ -8,6 +8,7 @@
 
 #include "core/completion/superellipsoid_fit.h"
 #include "core/geometry/superellipsoid.h"
+#include "experiments/harness/evaluation_metrics.h"
 #include "sim/world.h"
 
 namespace nbv::harness {
@@ -52,22 +53,9 @@ struct FruitEvaluation {
   double chamfer_mean_mm = 0.0;
 };
 
-// Summary over the detected fruits. A mean over nothing (no fruit detected, or no detected fruit
-// with a Chamfer pair) is absent: no data is not a perfect score.
-struct EvaluationSummary {
-  int detected = 0;
-  int fruits = 0;
-  std::optional<double> mean_accuracy_fitted;
-  std::optional<double> mean_accuracy_mesh;
-  std::optional<double> mean_center_error_m;
-  std::optional<double> mean_chamfer_reconstruction_to_truth_mm;
-  std::optional<double> mean_chamfer_truth_to_reconstruction_mm;
-  std::optional<double> mean_chamfer_mm;
-};
-
 struct Evaluation {
   std::vector<FruitEvaluation> fruits;  // one per ground-truth fruit, by id
-  EvaluationSummary summary;
+  EvaluationMetrics summary;
 };
 
 // Greedy one-to-one matching of detection centres to fruit centres (a fruit is detected if its

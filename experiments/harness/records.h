@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/config/archive.h"
+#include "experiments/harness/evaluation_metrics.h"
 #include "experiments/harness/provenance.h"
 #include "experiments/harness/trial_config.h"
 #include "sim/scenario.h"
@@ -35,18 +36,10 @@ struct ViewRecord {
   // its number of missing points then; absent for the other branches.
   std::optional<double> target_shape_id;
   std::optional<double> target_missing_points;
-  int contacts = 0;       // robot-plant contact events of the move
-  int clusters = 0;       // clusters (tracked shapes) after this view
-  int active_shapes = 0;  // of those, in the active set
-  int detected = 0;
-  int fruits = 0;
-  std::optional<double> mean_accuracy_fitted;  // over detected fruits; absent when none
-  std::optional<double> mean_accuracy_mesh;
-  std::optional<double> mean_center_error_mm;
-  // Over detected fruits with a Chamfer pair.
-  std::optional<double> chamfer_reconstruction_to_truth_mm;
-  std::optional<double> chamfer_truth_to_reconstruction_mm;
-  std::optional<double> chamfer_mean_mm;
+  int contacts = 0;           // robot-plant contact events of the move
+  int clusters = 0;           // clusters (tracked shapes) after this view
+  int active_shapes = 0;      // of those, in the active set
+  EvaluationMetrics metrics;  // after this view (flattened into the row)
   // Wall time (milliseconds): the only columns that vary between runs of the same trial.
   double planning_ms = 0.0;         // viewpoint planning of the iteration that chose this view
   double motion_planning_ms = 0.0;  // IK + paths of the candidates tried
@@ -70,14 +63,7 @@ struct ViewRecord {
     a->Visit("contacts", &contacts);
     a->Visit("clusters", &clusters);
     a->Visit("active_shapes", &active_shapes);
-    a->Visit("detected", &detected);
-    a->Visit("fruits", &fruits);
-    a->Visit("mean_accuracy_fitted", &mean_accuracy_fitted);
-    a->Visit("mean_accuracy_mesh", &mean_accuracy_mesh);
-    a->Visit("mean_center_error_mm", &mean_center_error_mm);
-    a->Visit("chamfer_reconstruction_to_truth_mm", &chamfer_reconstruction_to_truth_mm);
-    a->Visit("chamfer_truth_to_reconstruction_mm", &chamfer_truth_to_reconstruction_mm);
-    a->Visit("chamfer_mean_mm", &chamfer_mean_mm);
+    metrics.Serialize(a);
     a->Visit("planning_ms", &planning_ms);
     a->Visit("motion_planning_ms", &motion_planning_ms);
     a->Visit("render_ms", &render_ms);
@@ -92,17 +78,10 @@ struct ReconstructViewRecord {
   double x_m = 0.0;
   double y_m = 0.0;
   double z_m = 0.0;
-  int fruit_points = 0;    // of the view's cloud, after the self-filter
-  int surface_points = 0;  // of the TSDF surface cloud after the view
-  int shapes = 0;          // tracked shapes (clusters)
-  int detected = 0;
-  int fruits = 0;
-  std::optional<double> mean_accuracy_fitted;
-  std::optional<double> mean_accuracy_mesh;
-  std::optional<double> mean_center_error_mm;
-  std::optional<double> chamfer_reconstruction_to_truth_mm;
-  std::optional<double> chamfer_truth_to_reconstruction_mm;
-  std::optional<double> chamfer_mean_mm;
+  int fruit_points = 0;       // of the view's cloud, after the self-filter
+  int surface_points = 0;     // of the TSDF surface cloud after the view
+  int shapes = 0;             // tracked shapes (clusters)
+  EvaluationMetrics metrics;  // after this view (flattened into the row)
   double render_ms = 0.0;
   double tsdf_ms = 0.0;
   double surface_ms = 0.0;
@@ -119,14 +98,7 @@ struct ReconstructViewRecord {
     a->Visit("fruit_points", &fruit_points);
     a->Visit("surface_points", &surface_points);
     a->Visit("shapes", &shapes);
-    a->Visit("detected", &detected);
-    a->Visit("fruits", &fruits);
-    a->Visit("mean_accuracy_fitted", &mean_accuracy_fitted);
-    a->Visit("mean_accuracy_mesh", &mean_accuracy_mesh);
-    a->Visit("mean_center_error_mm", &mean_center_error_mm);
-    a->Visit("chamfer_reconstruction_to_truth_mm", &chamfer_reconstruction_to_truth_mm);
-    a->Visit("chamfer_truth_to_reconstruction_mm", &chamfer_truth_to_reconstruction_mm);
-    a->Visit("chamfer_mean_mm", &chamfer_mean_mm);
+    metrics.Serialize(a);
     a->Visit("render_ms", &render_ms);
     a->Visit("tsdf_ms", &tsdf_ms);
     a->Visit("surface_ms", &surface_ms);
@@ -276,30 +248,6 @@ struct TruthRecord {
   }
 };
 
-// Final metrics of a trial (summary.json "metrics"), over the detected fruits.
-struct TrialMetrics {
-  int detected = 0;
-  int fruits = 0;
-  std::optional<double> mean_accuracy_fitted;
-  std::optional<double> mean_accuracy_mesh;
-  std::optional<double> mean_center_error_mm;
-  std::optional<double> chamfer_reconstruction_to_truth_mm;
-  std::optional<double> chamfer_truth_to_reconstruction_mm;
-  std::optional<double> chamfer_mean_mm;
-
-  template <typename Archive>
-  void Serialize(Archive* a) {
-    a->Visit("detected", &detected);
-    a->Visit("fruits", &fruits);
-    a->Visit("mean_accuracy_fitted", &mean_accuracy_fitted);
-    a->Visit("mean_accuracy_mesh", &mean_accuracy_mesh);
-    a->Visit("mean_center_error_mm", &mean_center_error_mm);
-    a->Visit("chamfer_reconstruction_to_truth_mm", &chamfer_reconstruction_to_truth_mm);
-    a->Visit("chamfer_truth_to_reconstruction_mm", &chamfer_truth_to_reconstruction_mm);
-    a->Visit("chamfer_mean_mm", &chamfer_mean_mm);
-  }
-};
-
 // Viewpoint planning time per iteration (wall), summary.json "timing".
 struct TrialTiming {
   std::optional<double> planning_mean_ms;
@@ -355,7 +303,7 @@ struct TrialSummary {
   int contacts = 0;
   int cleared_cells = 0;  // occupied cells the arm touched where it stood, not obstacles
   MotionFailures motion_failures;
-  TrialMetrics metrics;
+  EvaluationMetrics metrics;  // at the end
   TrialTiming timing;
   double wall_time_s = 0.0;
   double peak_rss_mb = 0.0;

@@ -28,31 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void Record(const EvaluationSummary& s, ViewRecord* row) {
-  row->detected = s.detected;
-  row->fruits = s.fruits;
-  row->mean_accuracy_fitted = s.mean_accuracy_fitted;
-  row->mean_accuracy_mesh = s.mean_accuracy_mesh;
-  row->mean_center_error_mm.reset();
-  if (s.mean_center_error_m) row->mean_center_error_mm = *s.mean_center_error_m * 1e3;
-  row->chamfer_reconstruction_to_truth_mm = s.mean_chamfer_reconstruction_to_truth_mm;
-  row->chamfer_truth_to_reconstruction_mm = s.mean_chamfer_truth_to_reconstruction_mm;
-  row->chamfer_mean_mm = s.mean_chamfer_mm;
-}
-
-TrialMetrics Metrics(const EvaluationSummary& s) {
-  TrialMetrics m;
-  m.detected = s.detected;
-  m.fruits = s.fruits;
-  m.mean_accuracy_fitted = s.mean_accuracy_fitted;
-  m.mean_accuracy_mesh = s.mean_accuracy_mesh;
-  if (s.mean_center_error_m) m.mean_center_error_mm = *s.mean_center_error_m * 1e3;
-  m.chamfer_reconstruction_to_truth_mm = s.mean_chamfer_reconstruction_to_truth_mm;
-  m.chamfer_truth_to_reconstruction_mm = s.mean_chamfer_truth_to_reconstruction_mm;
-  m.chamfer_mean_mm = s.mean_chamfer_mm;
-  return m;
-}
-
 std::optional<double> MeanOf(const std::vector<double>& values) {
   if (values.empty()) return std::nullopt;
   return metrics::ComputeMeanSe(values).mean;
@@ -222,7 +197,7 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
         const SensedView sensed = pipeline->Sense(q, T_W_C, plan_length_s, sensor_rng);
         row.render_ms = sensed.render_ms;
         row.mapping_ms = sensed.mapping_ms;
-        Record(pipeline->evaluation().summary, &row);
+        row.metrics = pipeline->evaluation().summary;
         row.clusters = static_cast<int>(reconstruction.tracker().shapes().size());
         row.active_shapes = 0;
         for (const auto& shape : reconstruction.tracker().shapes())
@@ -348,13 +323,13 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
       }
       WritePly((dir / "superellipsoids.ply").string(), shapes);
     }
-    summary.metrics = Metrics(evaluation.summary);
+    summary.metrics = evaluation.summary;
   } catch (const std::exception& e) {
     result.ok = false;
     result.failure = e.what();
     result.plan_length_s = result.views.empty() ? 0.0 : result.views.back().plan_length_s;
     result.end_reason = "failed: " + result.failure;
-    if (pipeline) summary.metrics = Metrics(pipeline->evaluation().summary);
+    if (pipeline) summary.metrics = pipeline->evaluation().summary;
   }
   result.wall_time_s = wall.ElapsedMs() * 1e-3;
 

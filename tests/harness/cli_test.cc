@@ -13,12 +13,13 @@
 #include "experiments/harness/image_io.h"
 #include "experiments/harness/ply_io.h"
 #include "experiments/harness/records.h"
-#include "tests/harness/temp_dir.h"
+#include "tests/harness/test_files.h"
 
 namespace nbv::harness {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::ReadText;
 
 struct CliRun {
   int code;
@@ -30,13 +31,6 @@ CliRun Cli(const std::vector<std::string>& args) {
   std::ostringstream out, err;
   const int code = RunCli(args, out, err);
   return {code, out.str(), err.str()};
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 std::string Repo(const std::string& relative) {

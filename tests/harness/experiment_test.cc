@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/common/error.h"
-#include "tests/harness/temp_dir.h"
+#include "tests/harness/test_files.h"
 
 namespace nbv::harness {
 namespace {

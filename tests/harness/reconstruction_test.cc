@@ -120,11 +120,11 @@ TEST(EvaluationTest, NothingDetectedGivesNoMeansRatherThanAPerfectScore) {
   EXPECT_EQ(e.summary.detected, 0);
   EXPECT_FALSE(e.summary.mean_accuracy_fitted.has_value())
       << "no detection has no accuracy, got " << *e.summary.mean_accuracy_fitted;
-  EXPECT_FALSE(e.summary.mean_center_error_m.has_value())
+  EXPECT_FALSE(e.summary.mean_center_error_mm.has_value())
       << "no detection has no centre error; 0 would read as perfect";
-  EXPECT_FALSE(e.summary.mean_chamfer_reconstruction_to_truth_mm.has_value())
+  EXPECT_FALSE(e.summary.chamfer_reconstruction_to_truth_mm.has_value())
       << "no detection has no Chamfer; 0 mm would read as perfect";
-  EXPECT_FALSE(e.summary.mean_chamfer_mm.has_value());
+  EXPECT_FALSE(e.summary.chamfer_mean_mm.has_value());
 }
 
 }  // namespace

@@ -26,20 +26,20 @@ TEST(RecordsTest, ViewRowsRoundTripThroughCsvWithAbsentMetrics) {
   targeted.branch = "targeted";
   targeted.target_shape_id = 2;
   targeted.target_missing_points = 208;
-  targeted.detected = 5;
-  targeted.fruits = 14;
-  targeted.mean_accuracy_fitted = -29.83;
-  targeted.chamfer_reconstruction_to_truth_mm = 1.88;
+  targeted.metrics.detected = 5;
+  targeted.metrics.fruits = 14;
+  targeted.metrics.mean_accuracy_fitted = -29.83;
+  targeted.metrics.chamfer_reconstruction_to_truth_mm = 1.88;
   targeted.planning_ms = 2.2;
   const std::string text = config::ToCsv(std::vector<ViewRecord>{home, targeted});
   EXPECT_NE(text.find("\n0,0,0,home,"), std::string::npos) << text;
   const std::vector<ViewRecord> back = config::FromCsv<ViewRecord>(text, "views.csv");
   ASSERT_EQ(back.size(), 2u);
-  EXPECT_FALSE(back[0].mean_accuracy_fitted.has_value()) << "no data stays no data";
+  EXPECT_FALSE(back[0].metrics.mean_accuracy_fitted.has_value()) << "no data stays no data";
   EXPECT_FALSE(back[0].target_shape_id.has_value());
   EXPECT_EQ(back[1].plan_length_s, targeted.plan_length_s) << "doubles round-trip exactly";
   EXPECT_EQ(back[1].target_shape_id, 2.0);
-  EXPECT_EQ(back[1].mean_accuracy_fitted, -29.83);
+  EXPECT_EQ(back[1].metrics.mean_accuracy_fitted, -29.83);
   EXPECT_EQ(back[1].branch, "targeted");
   EXPECT_EQ(config::ToCsv(back), text);
 }

@@ -21,19 +21,14 @@
 #include "core/config/csv_archive.h"
 #include "core/config/json_archive.h"
 #include "experiments/harness/records.h"
-#include "tests/harness/temp_dir.h"
+#include "tests/harness/test_files.h"
 
 namespace nbv::harness {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing::ReadText;
+using testing::WithoutWallTimes;
 
 // Three short trials of scenario 1, one per planner, without PLYs.
 std::string WriteTinyExperiment(const std::string& dir) {
@@ -73,35 +68,13 @@ int RunToEnd(const std::string& experiment, const std::string& out, int jobs,
   return Finish(StartRunner(experiment, out, jobs, log, env));
 }
 
-// A CSV without its wall-time columns (names ending in _ms): what must match between runs.
-std::string WithoutWallTimes(const std::string& csv) {
-  std::stringstream in(csv);
-  std::string line, out;
-  std::vector<bool> keep;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream row(line);
-    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
-    if (line.back() == ',') cells.emplace_back();
-    if (keep.empty()) {
-      for (const std::string& name : cells)
-        keep.push_back(name.size() < 3 || name.substr(name.size() - 3) != "_ms");
-    }
-    for (size_t i = 0; i < cells.size() && i < keep.size(); ++i) {
-      if (keep[i]) out += cells[i] + ",";
-    }
-    out += "\n";
-  }
-  return out;
-}
-
 // The per-trial results that must be identical between two runs of the same experiment.
 void ExpectSameResults(const std::string& a, const std::string& b) {
   const Manifest m = config::LoadJsonFile<Manifest>(a + "/manifest.json");
   for (const TrialSpec& t : m.trials) {
     for (const char* file : {"views.csv", "fruits.csv", "shapes.csv"}) {
-      EXPECT_EQ(WithoutWallTimes(Read(TrialDir(a, t.id) + "/" + file)),
-                WithoutWallTimes(Read(TrialDir(b, t.id) + "/" + file)))
+      EXPECT_EQ(WithoutWallTimes(ReadText(TrialDir(a, t.id) + "/" + file)),
+                WithoutWallTimes(ReadText(TrialDir(b, t.id) + "/" + file)))
           << t.id << "/" << file;
     }
     const auto sa = config::LoadJsonFile<TrialSummary>(TrialDir(a, t.id) + "/summary.json");
@@ -114,7 +87,7 @@ void ExpectSameResults(const std::string& a, const std::string& b) {
 }
 
 std::vector<StatusRecord> Status(const std::string& out) {
-  return config::FromCsv<StatusRecord>(Read(out + "/status.csv"), out + "/status.csv");
+  return config::FromCsv<StatusRecord>(ReadText(out + "/status.csv"), out + "/status.csv");
 }
 
 TEST(RunnerTest, SigkillMidExperimentThenRerunGivesTheUninterruptedResults) {
@@ -122,7 +95,7 @@ TEST(RunnerTest, SigkillMidExperimentThenRerunGivesTheUninterruptedResults) {
   const std::string experiment = WriteTinyExperiment(dir);
   const std::string reference = dir + "/reference", resumed = dir + "/resumed";
   ASSERT_EQ(RunToEnd(experiment, reference, 2, dir + "/reference.log"), 0)
-      << Read(dir + "/reference.log");
+      << ReadText(dir + "/reference.log");
 
   // One trial at a time; kill the runner once the first trial is complete and the second is
   // running.
@@ -144,8 +117,8 @@ TEST(RunnerTest, SigkillMidExperimentThenRerunGivesTheUninterruptedResults) {
       << "the second trial went on after its runner was killed";
 
   ASSERT_EQ(RunToEnd(experiment, resumed, 1, dir + "/resumed.log"), 0)
-      << Read(dir + "/resumed.log");
-  const std::string log = Read(dir + "/resumed.log");
+      << ReadText(dir + "/resumed.log");
+  const std::string log = ReadText(dir + "/resumed.log");
   EXPECT_NE(log.find("1 complete, 2 to run"), std::string::npos)
       << "the complete trial is kept, the partial one rerun:\n"
       << log;
@@ -153,8 +126,8 @@ TEST(RunnerTest, SigkillMidExperimentThenRerunGivesTheUninterruptedResults) {
 
   // A third run has nothing to do, and says so.
   ASSERT_EQ(RunToEnd(experiment, resumed, 2, dir + "/again.log"), 0);
-  EXPECT_NE(Read(dir + "/again.log").find("nothing to do"), std::string::npos)
-      << Read(dir + "/again.log");
+  EXPECT_NE(ReadText(dir + "/again.log").find("nothing to do"), std::string::npos)
+      << ReadText(dir + "/again.log");
 }
 
 TEST(RunnerTest, CrashedTrialIsRecordedWithItsSignalAndARerunCompletesIt) {
@@ -165,7 +138,7 @@ TEST(RunnerTest, CrashedTrialIsRecordedWithItsSignalAndARerunCompletesIt) {
   EXPECT_EQ(
       RunToEnd(experiment, out, 2, dir + "/crash.log", "NBVSC_FAULT=abort:" + crashing + ":1"), 1)
       << "the runner's exit code says that a trial failed:\n"
-      << Read(dir + "/crash.log");
+      << ReadText(dir + "/crash.log");
   for (const StatusRecord& s : Status(out)) {
     EXPECT_EQ(s.status, s.id == crashing ? "failed" : "complete") << s.id << ": " << s.failure;
   }
@@ -175,14 +148,14 @@ TEST(RunnerTest, CrashedTrialIsRecordedWithItsSignalAndARerunCompletesIt) {
   EXPECT_EQ(run.signal_name, "SIGABRT");
   EXPECT_EQ(run.failure, "killed by SIGABRT");
   EXPECT_FALSE(fs::exists(TrialDir(out, crashing) + "/summary.json"));
-  EXPECT_NE(Read(dir + "/crash.log").find(crashing + " FAILED: killed by SIGABRT"),
+  EXPECT_NE(ReadText(dir + "/crash.log").find(crashing + " FAILED: killed by SIGABRT"),
             std::string::npos)
-      << Read(dir + "/crash.log");
+      << ReadText(dir + "/crash.log");
 
   // Without the fault, a rerun runs only the crashed trial and completes it.
-  ASSERT_EQ(RunToEnd(experiment, out, 2, dir + "/rerun.log"), 0) << Read(dir + "/rerun.log");
-  EXPECT_NE(Read(dir + "/rerun.log").find("2 complete, 1 to run"), std::string::npos)
-      << Read(dir + "/rerun.log");
+  ASSERT_EQ(RunToEnd(experiment, out, 2, dir + "/rerun.log"), 0) << ReadText(dir + "/rerun.log");
+  EXPECT_NE(ReadText(dir + "/rerun.log").find("2 complete, 1 to run"), std::string::npos)
+      << ReadText(dir + "/rerun.log");
   for (const StatusRecord& s : Status(out)) EXPECT_EQ(s.status, "complete") << s.id;
   EXPECT_TRUE(
       IsComplete(TrialDir(out, crashing),

@@ -14,50 +14,14 @@
 #include "core/config/json_archive.h"
 #include "experiments/harness/ply_io.h"
 #include "sim/scenario.h"
-#include "tests/harness/temp_dir.h"
+#include "tests/harness/test_files.h"
 
 namespace nbv::harness {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::vector<std::string> Split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream in(line);
-  std::string cell;
-  while (std::getline(in, cell, ',')) cells.push_back(cell);
-  return cells;
-}
-
-// views.csv without its wall-time columns (every column whose name ends in _ms).
-std::string WithoutWallTimes(const std::string& csv) {
-  std::stringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> header = Split(line);
-  std::vector<bool> keep;
-  for (const std::string& name : header) {
-    keep.push_back(name.size() < 3 || name.substr(name.size() - 3) != "_ms");
-  }
-  std::string out;
-  in.clear();
-  in.seekg(0);
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = Split(line);
-    for (size_t i = 0; i < cells.size(); ++i) {
-      if (keep[i]) out += cells[i] + ",";
-    }
-    out += "\n";
-  }
-  return out;
-}
+using testing::ReadText;
+using testing::WithoutWallTimes;
 
 sim::Scenario Scenario1() {
   return sim::LoadScenario(std::string(NBV_SOURCE_DIR) + "/scenarios/scenario1.yaml");
@@ -87,9 +51,10 @@ TEST(TrialTest, SameTrialTwiceGivesIdenticalViewsApartFromWallTimes) {
   const TrialResult first = RunShortTrial(scenario, config, a);
   const TrialResult second = RunShortTrial(scenario, config, b);
   ASSERT_GE(first.views.size(), 2u) << "the trial should move at least once: " << first.end_reason;
-  EXPECT_EQ(WithoutWallTimes(Read(a + "/views.csv")), WithoutWallTimes(Read(b + "/views.csv")));
-  EXPECT_EQ(Read(a + "/fruits.csv"), Read(b + "/fruits.csv"));
-  EXPECT_EQ(Read(a + "/shapes.csv"), Read(b + "/shapes.csv"));
+  EXPECT_EQ(WithoutWallTimes(ReadText(a + "/views.csv")),
+            WithoutWallTimes(ReadText(b + "/views.csv")));
+  EXPECT_EQ(ReadText(a + "/fruits.csv"), ReadText(b + "/fruits.csv"));
+  EXPECT_EQ(ReadText(a + "/shapes.csv"), ReadText(b + "/shapes.csv"));
 }
 
 TEST(TrialTest, PlanLengthStaysWithinTheBudgetAndTheFirstViewIsHome) {
@@ -107,7 +72,7 @@ TEST(TrialTest, PlanLengthStaysWithinTheBudgetAndTheFirstViewIsHome) {
     EXPECT_TRUE(fs::exists(fs::path(dir) / name)) << name;
     EXPECT_FALSE(fs::exists(fs::path(dir) / (std::string(name) + ".tmp"))) << name;
   }
-  const std::string summary = Read(dir + "/summary.json");
+  const std::string summary = ReadText(dir + "/summary.json");
   for (const char* key : {"\"end_reason\"", "\"metrics\"", "\"provenance\"", "\"config\"",
                           "\"peak_rss_mb\"", "\"renderer\"", "\"seed\""}) {
     EXPECT_NE(summary.find(key), std::string::npos) << key << " missing in " << summary;
@@ -128,7 +93,7 @@ TEST(TrialTest, UnreachableWorkspaceEndsCleanlyWithTheReason) {
   EXPECT_EQ(result.failed_iterations, 2);
   EXPECT_NE(result.end_reason.find("no executable viewpoint"), std::string::npos)
       << result.end_reason;
-  const std::string summary = Read(dir + "/summary.json");
+  const std::string summary = ReadText(dir + "/summary.json");
   EXPECT_NE(summary.find("no executable viewpoint"), std::string::npos) << summary;
 }
 
@@ -141,8 +106,8 @@ TEST(TrialTest, ShapesFruitsAndSurfaceClusterIdsAgree) {
   const std::string dir = testing::MakeTempDir("trial_shapes");
   const TrialResult result = RunShortTrial(Scenario1(), config, dir, 0);
   ASSERT_TRUE(result.ok) << result.failure;
-  const auto shapes = config::FromCsv<ShapeRecord>(Read(dir + "/shapes.csv"), "shapes.csv");
-  const auto fruits = config::FromCsv<FruitRecord>(Read(dir + "/fruits.csv"), "fruits.csv");
+  const auto shapes = config::FromCsv<ShapeRecord>(ReadText(dir + "/shapes.csv"), "shapes.csv");
+  const auto fruits = config::FromCsv<FruitRecord>(ReadText(dir + "/fruits.csv"), "fruits.csv");
   ASSERT_FALSE(shapes.empty()) << "the home view of scenario 1 sees fruit";
   std::map<int, const ShapeRecord*> by_id;
   for (const ShapeRecord& s : shapes) {
@@ -161,7 +126,7 @@ TEST(TrialTest, ShapesFruitsAndSurfaceClusterIdsAgree) {
     ASSERT_TRUE(by_id.count(id)) << "fruit " << f.fruit_id << " names shape " << id;
     EXPECT_EQ(by_id[id]->matched_fruit_id, f.fruit_id);
   }
-  EXPECT_EQ(matched, result.views.back().detected);
+  EXPECT_EQ(matched, result.views.back().metrics.detected);
   std::vector<int> cluster;
   const PointCloud surface = ReadPly(dir + "/tsdf_surface.ply", &cluster);
   ASSERT_EQ(cluster.size(), surface.size()) << "one cluster id per surface point";
@@ -177,7 +142,7 @@ TEST(TrialTest, ViewRowsCountClustersAndNameTheTargetOfTargetedViews) {
   const TrialResult result =
       RunShortTrial(Scenario1(), ShortTrial(planning::PlannerType::kNbvsc, 10.0), dir, 0);
   ASSERT_GE(result.views.size(), 2u) << result.end_reason;
-  const auto rows = config::FromCsv<ViewRecord>(Read(dir + "/views.csv"), "views.csv");
+  const auto rows = config::FromCsv<ViewRecord>(ReadText(dir + "/views.csv"), "views.csv");
   ASSERT_EQ(rows.size(), result.views.size());
   int targeted = 0;
   for (const ViewRecord& r : rows) {

@@ -103,7 +103,7 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out, std:
     const SensedView sensed = pipeline.Sense(home, T_W_C, static_cast<double>(i + 1), rng);
     const ViewTiming& timing = sensed.stages;
     timings.push_back(timing);
-    const EvaluationSummary& s = pipeline.evaluation().summary;
+    const EvaluationMetrics& s = pipeline.evaluation().summary;
     const Reconstruction& reconstruction = pipeline.reconstruction();
     ReconstructViewRecord r;
     r.view = static_cast<int>(i);
@@ -113,14 +113,7 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out, std:
     r.fruit_points = sensed.fruit_points;
     r.surface_points = static_cast<int>(reconstruction.surface().size());
     r.shapes = static_cast<int>(reconstruction.tracker().shapes().size());
-    r.detected = s.detected;
-    r.fruits = s.fruits;
-    r.mean_accuracy_fitted = s.mean_accuracy_fitted;
-    r.mean_accuracy_mesh = s.mean_accuracy_mesh;
-    if (s.mean_center_error_m) r.mean_center_error_mm = *s.mean_center_error_m * 1e3;
-    r.chamfer_reconstruction_to_truth_mm = s.mean_chamfer_reconstruction_to_truth_mm;
-    r.chamfer_truth_to_reconstruction_mm = s.mean_chamfer_truth_to_reconstruction_mm;
-    r.chamfer_mean_mm = s.mean_chamfer_mm;
+    r.metrics = s;
     r.render_ms = sensed.render_ms;
     r.tsdf_ms = timing.tsdf_ms;
     r.surface_ms = timing.surface_ms;
@@ -130,8 +123,8 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out, std:
     rows.push_back(r);
     out << std::setw(4) << i << std::setw(7) << s.detected << "/" << s.fruits << "   "
         << Percent(s.mean_accuracy_fitted) << " / " << Percent(s.mean_accuracy_mesh) << "          "
-        << Millimetres(s.mean_chamfer_reconstruction_to_truth_mm) << " / "
-        << Millimetres(s.mean_chamfer_truth_to_reconstruction_mm) << "          " << r.shapes
+        << Millimetres(s.chamfer_reconstruction_to_truth_mm) << " / "
+        << Millimetres(s.chamfer_truth_to_reconstruction_mm) << "          " << r.shapes
         << "   (tsdf " << Fixed(timing.tsdf_ms, 1) << " ms, occupancy "
         << Fixed(timing.occupancy_ms, 1) << " ms, completion " << Fixed(timing.completion_ms, 1)
         << " ms, inactive refits " << Fixed(timing.inactive_refit_ms, 1) << " ms)\n";
@@ -156,12 +149,12 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out, std:
   const std::vector<int> clusters = reconstruction.SurfaceClusterIds();
   WritePly((dir / "tsdf_surface.ply").string(), reconstruction.surface(), &clusters);
   WritePly((dir / "superellipsoids.ply").string(), shapes);
-  const EvaluationSummary& s = pipeline.evaluation().summary;
+  const EvaluationMetrics& s = pipeline.evaluation().summary;
   out << "final: " << s.detected << " of " << s.fruits << " fruits detected, mean volume accuracy "
       << Percent(s.mean_accuracy_fitted) << " (fitted ground truth), "
       << Percent(s.mean_accuracy_mesh) << " (mesh), Chamfer reconstruction->truth "
-      << Millimetres(s.mean_chamfer_reconstruction_to_truth_mm) << ", truth->reconstruction "
-      << Millimetres(s.mean_chamfer_truth_to_reconstruction_mm) << "\n"
+      << Millimetres(s.chamfer_reconstruction_to_truth_mm) << ", truth->reconstruction "
+      << Millimetres(s.chamfer_truth_to_reconstruction_mm) << "\n"
       << TimingReport(timings) << "wrote " << out_dir
       << "/{views.csv,fruits.csv,tsdf_surface.ply,superellipsoids.ply}\n";
   return 0;

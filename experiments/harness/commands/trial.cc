@@ -59,7 +59,7 @@ const char* kRunTrialHelp =
 std::function<void(const ViewRecord&, const TrialConfig&)> TerminalProgress(std::ostream& err) {
   return [&err](const ViewRecord& row, const TrialConfig& c) {
     err << "\rplan length " << Fixed(row.plan_length_s, 1) << " / " << Fixed(c.budget_s, 0)
-        << " s, " << row.view + 1 << " views, " << row.detected << "/" << row.fruits
+        << " s, " << row.view + 1 << " views, " << row.metrics.detected << "/" << row.metrics.fruits
         << " fruits detected   " << std::flush;
   };
 }
@@ -79,7 +79,7 @@ int RunAndReport(const ResolvedTrial& resolved, TrialOptions options, std::ostre
         << ": trial failed after " << result.views.size() << " views: " << result.failure << "\n";
     return 1;
   }
-  const ViewRecord& last = result.views.back();
+  const EvaluationMetrics& last = result.views.back().metrics;
   out << resolved.scenario.config.name << ", " << planner << ", seed " << options.seed << ": "
       << result.views.size() << " views, plan length " << Fixed(result.plan_length_s, 1) << " s ("
       << result.end_reason << ")\n"
