@@ -69,7 +69,7 @@ Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Dete
   if (s.detected > 0) {
     s.mean_accuracy_fitted = sum_fitted / s.detected;
     s.mean_accuracy_mesh = sum_mesh / s.detected;
-    s.mean_center_error_mm = sum_center * 1e3 / s.detected;
+    s.mean_center_error_mm = sum_center / s.detected * 1e3;
   }
   if (chamfers > 0) {
     s.chamfer_reconstruction_to_truth_mm = sum_r2t / chamfers;
