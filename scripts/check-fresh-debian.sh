@@ -5,15 +5,17 @@
 #   (B) tests:    bash scripts/install-deps.sh && cmake --preset release && cmake --build --preset release
 #                 && ctest --preset release
 #   (A) main job: bash scripts/install-deps.sh && cmake --preset release && cmake --build --preset release
-#                 && ./build/release/nbvsc trial --scenario scenarios/scenario1.yaml --planner nbvsc --seed 0
-#                    --out out/trial1
+#                 && ./build/release/nbvsc run experiments/smoke.yaml -j 2 --out out/smoke
 # Run as root on a Debian 12 host. See --help.
 set -euo pipefail
 
 readonly SUITE=bookworm
 readonly CLONE_IN_CHROOT=/root/nbvsc
-readonly RENDER_DIR=out/trial1
-readonly RENDER_FILES=(views.csv fruits.csv summary.json tsdf_surface.ply superellipsoids.ply)
+readonly RENDER_DIR=out/smoke
+readonly RENDER_FILES=(manifest.json status.csv trials/scenario1_nbvsc_s0/views.csv
+  trials/scenario1_nbvsc_s0/fruits.csv trials/scenario1_nbvsc_s0/shapes.csv
+  trials/scenario1_nbvsc_s0/summary.json trials/scenario1_nbvsc_s0/tsdf_surface.ply
+  trials/scenario3_rvp_vpd_s0/summary.json)
 readonly MIN_FREE_GB=8   # chroot with all packages + build tree is ~4-5 GB
 
 # The two README commands, split at their '&&' so each part gets its own exit code and duration.
@@ -28,11 +30,11 @@ readonly CMD_A=(
   "bash scripts/install-deps.sh"
   "cmake --preset release"
   "cmake --build --preset release"
-  "./build/release/nbvsc trial --scenario scenarios/scenario1.yaml --planner nbvsc --seed 0 --out ${RENDER_DIR}"
+  "./build/release/nbvsc run experiments/smoke.yaml -j 2 --out ${RENDER_DIR}"
 )
 
 readonly STEP_NAMES_B=(B1-install-deps B2-configure B3-build B4-ctest)
-readonly STEP_NAMES_A=(A1-install-deps A2-configure A3-build A4-trial)
+readonly STEP_NAMES_A=(A1-install-deps A2-configure A3-build A4-smoke)
 
 SCRIPT_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 REPO_ROOT=""   # set in main, once git is sure to be there
@@ -63,7 +65,7 @@ Options (environment variable in brackets):
   --base FILE         cached base tarball                     [FRESH_DEBIAN_BASE,
                                                                default SCRATCH/fresh-debian-base-${SUITE}-ARCH.tar.gz]
   --out DIR           copy ${RENDER_DIR} here before the root is removed
-                                                              [FRESH_DEBIAN_OUT,  default SCRATCH/fresh-debian-trial1]
+                                                              [FRESH_DEBIAN_OUT,  default SCRATCH/fresh-debian-smoke]
   --mirror URL        Debian mirror                           [FRESH_DEBIAN_MIRROR, default: from this host's apt sources]
   --rebuild-base      debootstrap a new base even if the tarball exists
   --keep-root         leave the chroot folder (unmounted) for inspection
@@ -113,7 +115,7 @@ parse_args() {
   ROOT=${ROOT:-$SCRATCH/fresh-debian}
   LOG=${LOG:-$SCRATCH/fresh-debian.log}
   BASE=${BASE:-$SCRATCH/fresh-debian-base-${SUITE}-${ARCH}.tar.gz}
-  OUT_COPY=${OUT_COPY:-$SCRATCH/fresh-debian-trial1}
+  OUT_COPY=${OUT_COPY:-$SCRATCH/fresh-debian-smoke}
   # Canonical absolute path: the mount and process checks compare against it.
   ROOT=$(realpath -m "$ROOT")
   case "$ROOT" in
@@ -463,7 +465,7 @@ print_summary() {
   echo "ctest:   ${line:-(ctest did not run)}"
   line=$(step_output "A1-install-deps" | grep -E "^install-deps:" | tail -1 || true)
   echo "2nd install-deps: ${line:-(did not run)}"
-  echo "trial outputs (${RENDER_DIR}):"
+  echo "main job outputs (${RENDER_DIR}):"
   if ! check_job_outputs; then failed=1; fi
   [ "$RUN_COMPLETE" -eq 1 ] || { echo "NOT ALL STEPS RAN"; failed=1; }
   if [ "$failed" -eq 0 ]; then echo "RESULT: PASS"; else echo "RESULT: FAIL"; fi
