@@ -281,5 +281,18 @@ TEST(CliTest, RunRejectsABadJobCount) {
   EXPECT_EQ(run.err, "nbvsc run: --jobs expects a number from 1 to 1024, got 0\n");
 }
 
+TEST(CliTest, RunWithABadExperimentFileFailsBeforeAnyTrialNamingLineAndKey) {
+  const std::string dir = testing::MakeTempDir("cli_run_bad");
+  const std::string path = dir + "/bad.yaml";
+  std::ofstream(path) << "name: bad\nscenarios: [" << Repo("scenarios/scenario1.yaml")
+                      << "]\nplanners: [nbvsc, rpv]\nseeds: [0]\n";
+  const CliRun run = Cli({"run", path, "--out", dir + "/out"});
+  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(run.err.rfind("nbvsc run: " + path + ":3:19: planners[1]: 'rpv' is not a planner", 0),
+            0u)
+      << run.err;
+  EXPECT_FALSE(fs::exists(dir + "/out")) << "nothing is written for bad input";
+}
+
 }  // namespace
 }  // namespace nbv::harness

@@ -156,5 +156,33 @@ TEST(TrialTest, ViewRowsCountClustersAndNameTheTargetOfTargetedViews) {
   EXPECT_GT(targeted, 0) << "NBV-SC's scenario 1 trial aims at a missing surface";
 }
 
+// A fruit mask that accepts no pixel: nothing is ever detected, and no metric of the detected
+// fruits has a value. No data must never read as a perfect score (0 mm of Chamfer).
+TEST(TrialTest, TrialThatDetectsNothingWritesNoDataRatherThanZeros) {
+  const sim::Scenario scenario =
+      sim::LoadScenario(std::string(NBV_SOURCE_DIR) + "/scenarios/scenario1.yaml",
+                        {{"fruit_mask.saturation_min", "1.0"}, {"fruit_mask.value_min", "1.0"}});
+  const std::string dir = testing::MakeTempDir("trial_nothing");
+  const TrialResult result =
+      RunShortTrial(scenario, ShortTrial(planning::PlannerType::kRvp, 4.0), dir, 0);
+  ASSERT_TRUE(result.ok) << result.failure;
+  for (const ViewRecord& v : config::FromCsv<ViewRecord>(ReadText(dir + "/views.csv"), "v.csv")) {
+    EXPECT_EQ(v.metrics.detected, 0);
+    EXPECT_FALSE(v.metrics.mean_accuracy_fitted.has_value()) << "view " << v.view;
+    EXPECT_FALSE(v.metrics.mean_center_error_mm.has_value()) << "view " << v.view;
+    EXPECT_FALSE(v.metrics.chamfer_reconstruction_to_truth_mm.has_value()) << "view " << v.view;
+  }
+  const TrialSummary summary = config::LoadJsonFile<TrialSummary>(dir + "/summary.json");
+  EXPECT_EQ(summary.metrics.detected, 0);
+  EXPECT_FALSE(summary.metrics.chamfer_mean_mm.has_value());
+  EXPECT_NE(ReadText(dir + "/summary.json").find("\"chamfer_mean_mm\": null"), std::string::npos);
+  for (const FruitRecord& f :
+       config::FromCsv<FruitRecord>(ReadText(dir + "/fruits.csv"), "f.csv")) {
+    EXPECT_FALSE(f.matched);
+    EXPECT_FALSE(f.center_error_mm.has_value()) << "fruit " << f.fruit_id;
+    EXPECT_FALSE(f.chamfer_mean_mm.has_value()) << "fruit " << f.fruit_id;
+  }
+}
+
 }  // namespace
 }  // namespace nbv::harness
