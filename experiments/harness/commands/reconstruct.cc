@@ -45,13 +45,13 @@ const char* kReconstructHelp =
     "  --views FILE      views YAML (scenarios/views/scenario1_ring.yaml)\n"
     "  --config FILE     mapping and shape-completion settings (keys tsdf, occupancy,\n"
     "                    completion; absent keys keep the defaults, which are the\n"
-    "                    SPEC's but for clustering.max_normal_angle_rad: 0 is\n"
-    "                    the SPEC's plain rule)\n"
+    "                    paper's but for clustering.max_normal_angle_rad: 0 is\n"
+    "                    the paper's plain Euclidean clustering)\n"
     "  --seed N          seed of the sensor noise (default 0)\n"
     "  --set key=value   override a scenario key\n"
     "  --out DIR         output directory (created)\n";
 
-// Median and maximum of one stage over the views, against the per-view targets of SPEC section 3.
+// Median and maximum of one stage over the views, against the per-view targets.
 std::string TimingReport(const std::vector<ViewTiming>& timings) {
   if (timings.empty()) return "";
   // target_ms <= 0: no target to print.
