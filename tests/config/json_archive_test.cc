@@ -63,7 +63,8 @@ struct Record {
 };
 
 TEST(JsonArchiveTest, CompactTextKeepsFieldOrderAndNumberForms) {
-  EXPECT_EQ(ToJson(Record{}, 0),
+  const Record record;
+  EXPECT_EQ(ToJson(record, 0),
             "{\"zeta\":0.1,\"seed\":18446744073709551615,\"flag\":true,"
             "\"text\":\"quote \\\" backslash \\\\ newline \\n\",\"present\":2.0,\"absent\":null,"
             "\"point\":[1.0,-2.5,1e-07],\"words\":[\"x=1\",\"y\"],\"choice\":\"rvp\","
@@ -102,7 +103,8 @@ struct One {
 };
 
 TEST(JsonArchiveTest, NonFiniteDoubleIsWrittenAsNullAndReadAsNan) {
-  EXPECT_EQ(ToJson(One{}, 0), "{\"x\":null}");
+  const One one;
+  EXPECT_EQ(ToJson(one, 0), "{\"x\":null}");
   EXPECT_TRUE(std::isnan(FromJson<One>("{\"x\":null}", "t.json").x));
 }
 
