@@ -100,10 +100,22 @@ TEST(RunnerTest, SigkillMidExperimentThenRerunGivesTheUninterruptedResults) {
   // One trial at a time; kill the runner once the first trial is complete and the second is
   // running.
   const pid_t runner = StartRunner(experiment, resumed, 1, dir + "/killed.log");
+  // Whatever the test's outcome, no runner outlives it.
+  struct KillAtExit {
+    pid_t pid;
+    bool reaped = false;
+    ~KillAtExit() {
+      if (!reaped) {
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+      }
+    }
+  } guard{runner};
   const Manifest m = config::LoadJsonFile<Manifest>(reference + "/manifest.json");
   const std::string first = TrialDir(resumed, m.trials[0].id);
   const std::string second = TrialDir(resumed, m.trials[1].id);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(3);
+  // A guard against a hang, not a timing check: generous enough for sanitizer builds.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(20);
   while (!(fs::exists(first + "/summary.json") && fs::exists(second + "/stderr.log")) &&
          std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -111,6 +123,7 @@ TEST(RunnerTest, SigkillMidExperimentThenRerunGivesTheUninterruptedResults) {
   ASSERT_TRUE(fs::exists(first + "/summary.json")) << "the first trial never finished";
   kill(runner, SIGKILL);
   EXPECT_EQ(Finish(runner), -SIGKILL);
+  guard.reaped = true;
   // The trial that was running dies with the runner (it must not write on into the folder).
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_FALSE(fs::exists(second + "/summary.json"))
