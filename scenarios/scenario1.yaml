@@ -1,6 +1,7 @@
 # Scenario 1 of the paper (baseline world14_hc): a static UR5e upright on a 0.82 m pole, arm base
 # at (0, 0, 0.86); four plants on the +y side, two with 7 fruits each and two without: 14 red fruits.
-# Plant positions from ../shared/reference (scenario_fruits.csv and baselines.md section 1.3).
+# Plant positions from the simulated worlds of the paper and of the RoI viewpoint planner
+# (models/plants/README.md).
 name: scenario1
 plant_seed: 1
 arm:

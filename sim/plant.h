@@ -12,7 +12,7 @@
 namespace nbv::sim {
 
 // One fruit of a plant template: where it hangs relative to the plant origin and the size of its
-// axis-aligned bounding box (from ../shared/reference/scenario_fruits.csv).
+// axis-aligned bounding box (from the reference fruit layouts, models/plants/README.md).
 struct FruitTemplate {
   Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();  // fruit centre - plant origin
   Eigen::Vector3d size_m = Eigen::Vector3d(0.07, 0.07, 0.08);

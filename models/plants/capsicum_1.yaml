@@ -1,4 +1,5 @@
-# Derived from ../shared/reference/scenario_fruits.csv, which lists no fruits for this template:
+# Derived from the reference fruit layouts (models/plants/README.md), which list no fruits for
+# this template:
 # foliage only.
 # The Gazebo plant is 0.36 m tall; 0.40 m is the smallest height this harness allows.
 name: capsicum_1

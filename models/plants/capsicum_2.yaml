@@ -1,4 +1,5 @@
-# Derived from ../shared/reference/scenario_fruits.csv, which lists no fruits for this template:
+# Derived from the reference fruit layouts (models/plants/README.md), which list no fruits for
+# this template:
 # foliage only.
 name: capsicum_2
 height_m: 0.43

@@ -1,4 +1,4 @@
-# Derived from ../shared/reference/scenario_fruits.csv: fruit offsets are the fruit centre minus the plant
+# Derived from the reference fruit layouts (models/plants/README.md): fruit offsets are the fruit centre minus the plant
 # position (mean over the scenario rows that use this template), sizes as listed there.
 name: capsicum_6
 height_m: 0.8

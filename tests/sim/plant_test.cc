@@ -248,7 +248,7 @@ TEST(PepperMeshTest, DeterministicInTheRng) {
 // ------------------------------------------------------------------------------------------------
 // Templates.
 
-// Rows of ../shared/reference/scenario_fruits.csv: the fruit offset is centre - plant position.
+// Rows of the reference fruit layout (models/plants/README.md): the fruit offset is centre - plant position.
 struct CsvRow {
   const char* template_name;
   int fruit_index;

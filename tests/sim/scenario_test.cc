@@ -45,7 +45,7 @@ INSTANTIATE_TEST_SUITE_P(PaperScenarios, ScenarioCountTest,
                          });
 
 TEST(ScenarioTest, FruitCentresReproduceTheReferenceLayout) {
-  // Rows of ../shared/reference/scenario_fruits.csv (scenario 1, capsicum_plant_6): fruit centres
+  // Rows of the reference fruit layout (scenario 1, capsicum_plant_6): fruit centres
   // in the world. The reference rounds to millimetres per scenario and the templates average the
   // offsets over the scenarios, so they agree to about a millimetre.
   const auto world = World::Create(LoadScenario(RepoPath("scenarios/scenario1.yaml")));
@@ -68,12 +68,15 @@ TEST(ScenarioTest, SamePlantSeedGivesIdenticalWorld) {
   EXPECT_NE(World::Create(other)->mjcf(), a->mjcf()) << "another seed must give other plants";
 }
 
-// The message of the InputError that loading `yaml` throws.
+// The message of the InputError that loading `yaml` throws, with the scenario folder as "TMP".
 std::string LoadError(const std::string& name, const std::string& yaml) {
   try {
     InlineScenario(name, yaml);
   } catch (const InputError& e) {
-    return e.what();
+    std::string message = e.what();
+    const std::string& dir = testing::ScenarioTempDir();
+    if (message.rfind(dir, 0) == 0) message = "TMP" + message.substr(dir.size());
+    return message;
   }
   return "no error";
 }
@@ -81,7 +84,7 @@ std::string LoadError(const std::string& name, const std::string& yaml) {
 TEST(ScenarioErrorTest, UnknownKeyNamesFileLineAndPath) {
   const std::string error = LoadError("unknown_key", "camera:\n  hfov: 80\n");
   EXPECT_EQ(error,
-            "/tmp/nbvsc_test_unknown_key.yaml:4:3: camera.hfov: unknown key (did you mean "
+            "TMP/unknown_key.yaml:4:3: camera.hfov: unknown key (did you mean "
             "'hfov_deg'?)");
 }
 
@@ -89,20 +92,19 @@ TEST(ScenarioErrorTest, WrongTypeNamesFileLineAndPath) {
   const std::string error =
       LoadError("wrong_type", "noise:\n  gaussian:\n    enabled: sometimes\n");
   EXPECT_EQ(error,
-            "/tmp/nbvsc_test_wrong_type.yaml:5:14: noise.gaussian.enabled: expected true or "
+            "TMP/wrong_type.yaml:5:14: noise.gaussian.enabled: expected true or "
             "false, got 'sometimes'");
 }
 
 TEST(ScenarioErrorTest, NegativeSizeNamesFileLineAndPath) {
   const std::string error = LoadError("negative", "camera: {min_range_m: -0.1}\n");
-  EXPECT_EQ(error, "/tmp/nbvsc_test_negative.yaml:3:23: camera.min_range_m = -0.1; violated: > 0");
+  EXPECT_EQ(error, "TMP/negative.yaml:3:23: camera.min_range_m = -0.1; violated: > 0");
 }
 
 TEST(ScenarioErrorTest, MissingTemplateFileNamesTheKey) {
   const std::string error =
       LoadError("missing_template", "plants:\n  - {name: p, template: no_such_plant}\n");
-  const std::string prefix =
-      "/tmp/nbvsc_test_missing_template.yaml:4:25: plants[0].template: file not found: ";
+  const std::string prefix = "TMP/missing_template.yaml:4:25: plants[0].template: file not found: ";
   const std::string suffix = "/models/plants/no_such_plant.yaml";
   EXPECT_EQ(error.substr(0, prefix.size()), prefix) << error;
   ASSERT_GE(error.size(), suffix.size()) << error;
@@ -124,9 +126,9 @@ TEST(ScenarioErrorTest, HomeJointCountMustMatchTheRobot) {
     World::Create(scenario);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "/tmp/nbvsc_test_home_count.yaml: arm.home_joints has 3 values; the "
-                 "robot has 6 joints");
+    EXPECT_EQ(std::string(e.what()),
+              testing::ScenarioTempDir() +
+                  "/home_count.yaml: arm.home_joints has 3 values; the robot has 6 joints");
   }
 }
 

@@ -1,9 +1,12 @@
 #pragma once
 
+#include <stdlib.h>
+
 // Small worlds for the sim tests, written inline (DESIGN: sim tests use tiny inline models).
 
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -15,10 +18,21 @@ inline std::string RepoPath(const std::string& relative) {
   return std::string(NBV_SOURCE_DIR) + "/" + relative;
 }
 
-// Writes `yaml` to a scenario file under /tmp whose models_dir points at the repository's models,
-// and loads it.
+// This process's own folder for scenario files (mkdtemp, made once), so that parallel test
+// processes never share one.
+inline const std::string& ScenarioTempDir() {
+  static const std::string dir = [] {
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / "nbvsc_scenarios_XXXXXX").string();
+    return mkdtemp(pattern.data()) ? pattern : std::string("/tmp");
+  }();
+  return dir;
+}
+
+// Writes `yaml` to ScenarioTempDir()/<name>.yaml, a scenario file whose models_dir points at the
+// repository's models, and loads it.
 inline Scenario InlineScenario(const std::string& name, const std::string& yaml) {
-  const std::string path = "/tmp/nbvsc_test_" + name + ".yaml";
+  const std::string path = ScenarioTempDir() + "/" + name + ".yaml";
   std::ofstream(path) << "name: " << name << "\nmodels_dir: " << RepoPath("models") << "\n" << yaml;
   return LoadScenario(path);
 }
