@@ -165,8 +165,8 @@ Manifest ExpandExperiment(const std::string& path) {
   const std::vector<std::vector<std::string>> points = GridPoints(experiment.grid);
   const fs::path base = fs::path(path).parent_path();
 
-  // Resolve every (scenario, planner, grid point) once with seed 0 to find bad input early and
-  // attribute it to its key; the hash of each trial is then computed with its own seed.
+  // Every trial is resolved here, before any runs, with errors attributed to the experiment's key
+  // that caused them (`resolve`); its hash comes from that resolution.
   std::vector<std::string> scenario_paths;
   for (size_t i = 0; i < experiment.scenarios.size(); ++i) {
     const fs::path p = fs::path(experiment.scenarios[i]);
@@ -214,12 +214,7 @@ Manifest ExpandExperiment(const std::string& path) {
   std::map<std::string, std::string> names;  // scenario name -> its file, to catch duplicates
   std::vector<std::string> scenario_names(scenario_paths.size());
   for (size_t s = 0; s < scenario_paths.size(); ++s) {
-    for (size_t p = 0; p < experiment.planners.size(); ++p) {
-      for (size_t g = 0; g < points.size(); ++g) {
-        const ResolvedTrial r = resolve(s, p, g, 0);
-        scenario_names[s] = r.scenario.config.name;
-      }
-    }
+    scenario_names[s] = resolve(s, 0, 0, seeds.front()).scenario.config.name;
     const auto [it, inserted] = names.emplace(scenario_names[s], scenario_paths[s]);
     if (!inserted) {
       fail_at("scenarios[" + std::to_string(s) + "]", "scenario name '" + scenario_names[s] +
@@ -252,7 +247,7 @@ Manifest ExpandExperiment(const std::string& path) {
           }
           spec.id = spec.scenario + "_" + spec.planner + "_s" + std::to_string(seed);
           for (const std::string& o : points[g]) spec.id += "_" + SafeForPath(o);
-          spec.config_hash = ResolveSpec(spec).hash;
+          spec.config_hash = resolve(s, p, g, seed).hash;
           manifest.trials.push_back(std::move(spec));
         }
       }
