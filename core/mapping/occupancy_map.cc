@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <unordered_set>
@@ -165,9 +167,19 @@ class RoiOcTree final : public octomap::OccupancyOcTreeBase<RoiNode> {
   RoiOcTree* create() const override { return new RoiOcTree(resolution, rules_); }
   std::string getTreeType() const override { return "NbvRoiOcTree"; }
 
+  // The cells whose occupancy crossed 0.5 in one ApplySorted: Morton codes, ascending.
+  struct OccupiedChanges {
+    std::vector<std::uint64_t> added;    // now occupied, before not
+    std::vector<std::uint64_t> removed;  // before occupied, now not
+  };
+
   // Applies update words (Morton code << 2 | kind), sorted by code, one per cell. Returns the
-  // number of cells that were not in the tree before.
-  size_t ApplySorted(const std::vector<std::uint64_t>& updates) {
+  // number of cells that were not in the tree before; lists the cells that became occupied or
+  // stopped being occupied in *changes (cleared first).
+  size_t ApplySorted(const std::vector<std::uint64_t>& updates, OccupiedChanges* changes) {
+    changes->added.clear();
+    changes->removed.clear();
+    changes_ = changes;
     if (updates.empty()) return 0;
     size_t num_new = 0;
     bool root_created = false;
@@ -191,6 +203,17 @@ class RoiOcTree final : public octomap::OccupancyOcTreeBase<RoiNode> {
  private:
   static std::uint64_t CellsBelow(unsigned depth) {
     return std::uint64_t{1} << (3 * (kTreeDepth - depth));
+  }
+
+  // Applies one update to a node that stands for the cells first_code .. first_code + cells - 1
+  // (a cell, or a merged node) and records their change of occupancy, if any.
+  void ApplyToNode(RoiNode* node, UpdateKind kind, std::uint64_t first_code, std::uint64_t cells) {
+    const bool was_occupied = node->getLogOdds() > 0.0f;
+    ApplyToNode(node, kind);
+    const bool is_occupied = node->getLogOdds() > 0.0f;
+    if (was_occupied == is_occupied) return;
+    std::vector<std::uint64_t>& list = is_occupied ? changes_->added : changes_->removed;
+    for (std::uint64_t i = 0; i < cells; ++i) list.push_back(first_code + i);
   }
 
   void ApplyToNode(RoiNode* node, UpdateKind kind) const {
@@ -233,15 +256,16 @@ class RoiOcTree final : public octomap::OccupancyOcTreeBase<RoiNode> {
                    const std::uint64_t* end, size_t* num_new) {
     if (depth == kTreeDepth) {
       NBV_DCHECK(end - begin == 1);
-      ApplyToNode(node, KindOf(*begin));
+      ApplyToNode(node, KindOf(*begin), *begin >> kKindBits, 1);
       return;
     }
     if (!nodeHasChildren(node)) {
       // A merged node (or one just created): all its cells have its value.
       if (!just_created && AllNoOps(node, begin, end)) return;
       // Every cell below gets the same update: they stay equal, so the node stays merged.
-      if (static_cast<std::uint64_t>(end - begin) == CellsBelow(depth) && AllSameKind(begin, end)) {
-        ApplyToNode(node, KindOf(*begin));
+      const std::uint64_t cells = CellsBelow(depth);
+      if (static_cast<std::uint64_t>(end - begin) == cells && AllSameKind(begin, end)) {
+        ApplyToNode(node, KindOf(*begin), (*begin >> kKindBits) & ~(cells - 1), cells);
         return;
       }
     }
@@ -290,6 +314,7 @@ class RoiOcTree final : public octomap::OccupancyOcTreeBase<RoiNode> {
   }
 
   Rules rules_;
+  OccupiedChanges* changes_ = nullptr;  // of the ApplySorted in progress
 };
 
 // --- Insertion scratch ------------------------------------------------------------------------
@@ -325,18 +350,35 @@ struct KeyBox {
 
 // The set of cells an insertion has touched: a bitset over the key box of its rays, with a hash
 // set for anything outside (or for boxes too large for the bitset).
+//
+// The bitset lives in calloc'ed memory, which the system hands out as untouched zero pages, and
+// is cleared word by word after use (the words an insertion dirtied are listed): zero-filling the
+// whole box for every insertion (up to 32 MiB at a 3 m range) cost more than the insertion's
+// rays, and committed every page of the box.
 class VisitedCells {
  public:
+  VisitedCells() = default;
+  VisitedCells(const VisitedCells&) = delete;
+  VisitedCells& operator=(const VisitedCells&) = delete;
+
   void Reset(const KeyBox& box) {
     NBV_DCHECK(!box.empty);
+    for (const std::uint64_t w : dirty_words_) bits_[w] = 0;
+    dirty_words_.clear();
+    overflow_.clear();
     lo_ = box.lo;
     for (int axis = 0; axis < 3; ++axis) {
       dims_[axis] = std::uint64_t{box.hi[axis]} - box.lo[axis] + 1;
     }
     const std::uint64_t cells = dims_[0] * dims_[1] * dims_[2];
     use_bits_ = cells <= kMaxVisitedBits;
-    bits_.assign(use_bits_ ? (cells + 63) / 64 : 0, 0);
-    overflow_.clear();
+    if (!use_bits_) return;
+    const std::uint64_t words = (cells + 63) / 64;
+    if (words > capacity_words_) {
+      bits_.reset(static_cast<std::uint64_t*>(std::calloc(words, sizeof(std::uint64_t))));
+      NBV_CHECK_MSG(bits_ != nullptr, "out of memory allocating an insertion's visited cells");
+      capacity_words_ = words;
+    }
   }
 
   // True if the cell was not in the set.
@@ -349,8 +391,10 @@ class VisitedCells {
       if (x < dims_[0] && y < dims_[1] && z < dims_[2]) {
         const std::uint64_t i = (z * dims_[1] + y) * dims_[0] + x;
         const std::uint64_t bit = std::uint64_t{1} << (i & 63);
-        if (bits_[i >> 6] & bit) return false;
-        bits_[i >> 6] |= bit;
+        std::uint64_t& word = bits_[i >> 6];
+        if (word & bit) return false;
+        if (word == 0) dirty_words_.push_back(i >> 6);
+        word |= bit;
         return true;
       }
     }
@@ -358,10 +402,16 @@ class VisitedCells {
   }
 
  private:
+  struct FreeDeleter {
+    void operator()(std::uint64_t* p) const { std::free(p); }
+  };
+
   OcTreeKey lo_;
   std::uint64_t dims_[3] = {0, 0, 0};
   bool use_bits_ = false;
-  std::vector<std::uint64_t> bits_;
+  std::unique_ptr<std::uint64_t[], FreeDeleter> bits_;
+  std::uint64_t capacity_words_ = 0;
+  std::vector<std::uint64_t> dirty_words_;  // words of bits_ that are not zero
   std::unordered_set<std::uint64_t> overflow_;
 };
 
@@ -543,6 +593,28 @@ octomap::KeyRay& ThreadKeyRay() {
   return ray;
 }
 
+// codes minus changes.removed (a subset of codes) plus changes.added (disjoint from codes), all
+// ascending; scratch is reused memory.
+void UpdateOccupiedCodes(const RoiOcTree::OccupiedChanges& changes,
+                         std::vector<std::uint64_t>* codes, std::vector<std::uint64_t>* scratch) {
+  if (changes.added.empty() && changes.removed.empty()) return;
+  scratch->clear();
+  scratch->reserve(codes->size() + changes.added.size());
+  auto removed = changes.removed.begin();
+  auto added = changes.added.begin();
+  for (const std::uint64_t code : *codes) {
+    if (removed != changes.removed.end() && *removed == code) {
+      ++removed;
+      continue;
+    }
+    while (added != changes.added.end() && *added < code) scratch->push_back(*added++);
+    scratch->push_back(code);
+  }
+  scratch->insert(scratch->end(), added, changes.added.end());
+  NBV_DCHECK(removed == changes.removed.end());
+  codes->swap(*scratch);
+}
+
 }  // namespace
 
 // --- OccupancyMap -----------------------------------------------------------------------------
@@ -564,6 +636,10 @@ struct OccupancyMap::Impl {
   RoiIndex roi_index;
   size_t num_observed_cells = 0;
   KeyBox observed_box;
+  // The Morton codes of the occupied cells, ascending: kept up to date by Insert from the changes
+  // ApplySorted reports, so that listing occupied cells (every view, for the motion planner's
+  // obstacles and the samplers) does not walk the whole tree, which is mostly free space.
+  std::vector<std::uint64_t> occupied_codes;
 
   // Insertion scratch, kept to reuse its memory; a copy of the map starts with none.
   struct Scratch {
@@ -573,7 +649,8 @@ struct OccupancyMap::Impl {
 
     VisitedCells visited;
     std::vector<OcTreeKey> fruit_hits, other_hits, cut_ends, hit_cells;
-    std::vector<std::uint64_t> updates, sort_scratch;
+    std::vector<std::uint64_t> updates, sort_scratch, merged_codes;
+    RoiOcTree::OccupiedChanges occupied_changes;
   };
   Scratch scratch;
 
@@ -705,7 +782,8 @@ OccupancyInsertionSummary OccupancyMap::Insert(const std::vector<Eigen::Vector3d
 
   // 4. One pass over the tree in octree order.
   RadixSortByMorton(&x.updates, &x.sort_scratch);
-  summary.num_new_cells = m.tree.ApplySorted(x.updates);
+  summary.num_new_cells = m.tree.ApplySorted(x.updates, &x.occupied_changes);
+  UpdateOccupiedCodes(x.occupied_changes, &m.occupied_codes, &x.merged_codes);
   m.num_observed_cells += summary.num_new_cells;
   m.observed_box.Extend(updated_box);
 
@@ -745,6 +823,55 @@ std::optional<CellValue> OccupancyMap::Find(const CellKey& key) const {
   const RoiNode* node = impl_->tree.search(ToOcTreeKey(key));
   if (node == nullptr) return std::nullopt;
   return ValueOf(*node);
+}
+
+OccupancyMap::Cursor::Cursor(const OccupancyMap& map) : map_(&map) {}
+
+std::optional<CellValue> OccupancyMap::Cursor::Find(const CellKey& key) {
+  const RoiOcTree& tree = map_->impl_->tree;
+  // OcTreeBaseImpl::search, resumed. The node at depth d is fixed by key bits 15 .. 16 - d, so two
+  // keys that first differ in bit h share the nodes of depths 0 .. 15 - h.
+  int depth = 0;
+  if (last_depth_ >= 0) {
+    const unsigned diff = static_cast<unsigned>((key.x ^ last_key_.x) | (key.y ^ last_key_.y) |
+                                                (key.z ^ last_key_.z));
+    const RoiNode* last = static_cast<const RoiNode*>(path_[static_cast<size_t>(last_depth_)]);
+    if (diff == 0) return last_found_ ? std::optional<CellValue>(ValueOf(*last)) : std::nullopt;
+    const int shared = 15 - (31 - __builtin_clz(diff));  // the deepest depth both keys share
+    // The last lookup ended above that depth, or at it in a merged node: at the same leaf (a
+    // merged node holds both cells) or at the same missing child.
+    if (shared > last_depth_ || (shared == last_depth_ && last_found_)) {
+      last_key_ = key;
+      return last_found_ ? std::optional<CellValue>(ValueOf(*last)) : std::nullopt;
+    }
+    depth = shared;
+  } else {
+    if (tree.getRoot() == nullptr) return std::nullopt;
+    path_[0] = tree.getRoot();
+  }
+  last_key_ = key;
+  const RoiNode* node = static_cast<const RoiNode*>(path_[static_cast<size_t>(depth)]);
+  for (; depth < static_cast<int>(kTreeDepth); ++depth) {
+    const int bit = static_cast<int>(kTreeDepth) - 1 - depth;
+    const unsigned pos =
+        ((key.x >> bit) & 1u) | (((key.y >> bit) & 1u) << 1) | (((key.z >> bit) & 1u) << 2);
+    if (!tree.nodeChildExists(node, pos)) {
+      last_depth_ = depth;
+      last_found_ = !tree.nodeHasChildren(node);  // a merged node: its cells' leaf
+      if (!last_found_) return std::nullopt;
+      return ValueOf(*node);
+    }
+    node = tree.getNodeChild(node, pos);
+    path_[static_cast<size_t>(depth + 1)] = node;
+  }
+  last_depth_ = static_cast<int>(kTreeDepth);
+  last_found_ = true;
+  return ValueOf(*node);
+}
+
+CellState OccupancyMap::Cursor::State(const CellKey& key) {
+  const std::optional<CellValue> value = Find(key);
+  return value ? value->state : CellState::kUnknown;
 }
 
 CellState OccupancyMap::State(const CellKey& key) const {
@@ -948,6 +1075,16 @@ std::vector<CellKey> OccupancyMap::CellKeys(CellState state,
     if (first > last) return keys;
     lo[axis] = static_cast<octomap::key_type>(first);
     hi[axis] = static_cast<octomap::key_type>(last);
+  }
+  if (state == CellState::kOccupied) {
+    for (const std::uint64_t code : impl_->occupied_codes) {
+      const CellKey k{Compact3(code), Compact3(code >> 1), Compact3(code >> 2)};
+      if (k.x >= lo[0] && k.x <= hi[0] && k.y >= lo[1] && k.y <= hi[1] && k.z >= lo[2] &&
+          k.z <= hi[2]) {
+        keys.push_back(k);
+      }
+    }
+    return keys;
   }
   impl_->tree.VisitLeaves(lo, hi,
                           [&](const RoiNode& node, const OcTreeKey& min_key, unsigned depth) {

@@ -196,6 +196,24 @@ class OccupancyMap {
   double InflatedRoi(const CellKey& key) const;
   double InflatedRoi(const Eigen::Vector3d& p_W) const;  // of the cell containing p_W
 
+  // Many lookups of cells near one another (the neighbours of a cell, the cells along a ray), each
+  // answered as Find answers it, faster: the cursor keeps the octree path of its last lookup and
+  // starts the next one at the deepest node the two keys share, instead of at the root. The map
+  // must outlive the cursor and must not change while it is used.
+  class Cursor {
+   public:
+    explicit Cursor(const OccupancyMap& map);
+    std::optional<CellValue> Find(const CellKey& key);
+    CellState State(const CellKey& key);
+
+   private:
+    const OccupancyMap* map_;
+    CellKey last_key_;
+    int last_depth_ = -1;      // depth of the node the last lookup ended at; -1: no lookup yet
+    bool last_found_ = false;  // whether that node is the leaf of last_key_ (else: none)
+    std::array<const void*, 17> path_{};  // the octree nodes from the root (depth 0) down
+  };
+
   // --- Neighbourhoods --- (no map lookups; the key must not lie on the edge of the key space)
   // The 6 face neighbours, in the order -x, +x, -y, +y, -z, +z.
   static const std::array<Eigen::Vector3i, 6>& NeighborOffsets6();

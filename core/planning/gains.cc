@@ -48,6 +48,7 @@ template <typename OnUnknown>
 int WalkRay(const OccupancyMap& map, const ObservedKeyBox& observed,
             const std::vector<CellKey>& keys, OnUnknown&& on_unknown) {
   const double blocking_probability = map.config().blocking_probability;
+  OccupancyMap::Cursor cursor(map);
   int n_all = 0;
   for (const CellKey& key : keys) {
     ++n_all;
@@ -55,7 +56,7 @@ int WalkRay(const OccupancyMap& map, const ObservedKeyBox& observed,
       on_unknown(key);
       continue;
     }
-    const std::optional<CellValue> value = map.Find(key);
+    const std::optional<CellValue> value = cursor.Find(key);
     if (!value) {
       on_unknown(key);
       continue;

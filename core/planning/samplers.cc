@@ -19,9 +19,9 @@ bool Interior(const CellKey& k) {
   return k.x > 0 && k.y > 0 && k.z > 0 && k.x < kMax && k.y < kMax && k.z < kMax;
 }
 
-bool HasNeighborInState(const OccupancyMap& map, const CellKey& key, CellState state) {
+bool HasNeighborInState(OccupancyMap::Cursor& cursor, const CellKey& key, CellState state) {
   for (const CellKey& n : OccupancyMap::Neighbors6(key)) {
-    if (map.State(n) == state) return true;
+    if (cursor.State(n) == state) return true;
   }
   return false;
 }
@@ -68,17 +68,18 @@ std::vector<CellKey> ContourTargets(const OccupancyMap& map,
   const double r = map.resolution_m();
   const Eigen::Vector3d grow = Eigen::Vector3d::Constant(1.5 * r);
   const Eigen::AlignedBox3d grown(sampling_box_W.min() - grow, sampling_box_W.max() + grow);
+  OccupancyMap::Cursor cursor(map);
   std::vector<CellKey> free_neighbors;
   for (const CellKey& occupied : map.CellKeys(CellState::kOccupied, grown)) {
     if (!Interior(occupied)) continue;
     for (const CellKey& n : OccupancyMap::Neighbors6(occupied)) {
-      if (Interior(n) && map.State(n) == CellState::kFree) free_neighbors.push_back(n);
+      if (Interior(n) && cursor.State(n) == CellState::kFree) free_neighbors.push_back(n);
     }
   }
   std::vector<CellKey> targets;
   for (const CellKey& n : SortedUnique(std::move(free_neighbors))) {
     if (!sampling_box_W.contains(map.CenterOf(n))) continue;
-    if (HasNeighborInState(map, n, CellState::kUnknown)) targets.push_back(n);
+    if (HasNeighborInState(cursor, n, CellState::kUnknown)) targets.push_back(n);
   }
   return targets;
 }
@@ -87,9 +88,10 @@ Eigen::Vector3d ContourNormal(const OccupancyMap& map, const CellKey& key) {
   if (!Interior(key)) return Eigen::Vector3d::Zero();
   const auto& offsets = OccupancyMap::NeighborOffsets18();
   const auto neighbors = OccupancyMap::Neighbors18(key);
+  OccupancyMap::Cursor cursor(map);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (size_t i = 0; i < neighbors.size(); ++i) {
-    if (map.State(neighbors[i]) == CellState::kOccupied) sum += offsets[i].cast<double>();
+    if (cursor.State(neighbors[i]) == CellState::kOccupied) sum += offsets[i].cast<double>();
   }
   const double norm = sum.norm();
   if (norm < 1e-9) return Eigen::Vector3d::Zero();
@@ -136,11 +138,13 @@ std::vector<CellKey> RoiContourTargets(const OccupancyMap& map,
       if (Interior(n)) free_neighbors.push_back(n);
     }
   }
+  OccupancyMap::Cursor cursor(map);
   std::vector<CellKey> targets;
   for (const CellKey& n : SortedUnique(std::move(free_neighbors))) {
-    if (map.State(n) != CellState::kFree || map.IsRoi(n)) continue;
+    const std::optional<mapping::CellValue> value = cursor.Find(n);
+    if (!value || value->state != CellState::kFree || value->roi_log_odds > 0.0) continue;
     if (!sampling_box_W.contains(map.CenterOf(n))) continue;
-    if (HasNeighborInState(map, n, CellState::kUnknown)) targets.push_back(n);
+    if (HasNeighborInState(cursor, n, CellState::kUnknown)) targets.push_back(n);
   }
   return targets;
 }
@@ -181,10 +185,11 @@ std::vector<MissingSurfaceTargets> MissingSurfaceTargetCells(
   for (size_t s = 0; s < shapes.size(); ++s) {
     if (!UsesMissingSurface(shapes[s])) continue;
     // Predicted fruit cells: the unknown cells of the missing points.
+    OccupancyMap::Cursor cursor(map);
     std::vector<CellKey> fruit_cells;
     for (const Eigen::Vector3d& p_W : shapes[s].missing.missing_points_W) {
       const std::optional<CellKey> key = map.KeyOf(p_W);
-      if (key && Interior(*key) && map.State(*key) == CellState::kUnknown) {
+      if (key && Interior(*key) && cursor.State(*key) == CellState::kUnknown) {
         fruit_cells.push_back(*key);
       }
     }
@@ -195,7 +200,7 @@ std::vector<MissingSurfaceTargets> MissingSurfaceTargetCells(
     MissingSurfaceTargets entry;
     entry.shape_index = static_cast<int>(s);
     for (const CellKey& n : SortedUnique(std::move(candidates))) {
-      if (map.State(n) == CellState::kFree) entry.targets.push_back(n);
+      if (cursor.State(n) == CellState::kFree) entry.targets.push_back(n);
     }
     if (!entry.targets.empty()) result.push_back(std::move(entry));
   }

@@ -536,6 +536,142 @@ TEST(OccupancyMapWholeMapTest, CopiesAreDeepAndKeepTheRoiLayer) {
   EXPECT_EQ(moved.NumObservedCells(), original.NumObservedCells());
 }
 
+// The occupied cells of the tree itself: every occupied leaf expanded to its cells, sorted.
+std::vector<CellKey> OccupiedCellsOfTheLeaves(const OccupancyMap& map) {
+  std::vector<CellKey> cells;
+  map.ForEachLeaf([&](const LeafBlock& leaf) {
+    if (leaf.value.state != CellState::kOccupied) return;
+    for (int dz = 0; dz < leaf.size_cells; ++dz) {
+      for (int dy = 0; dy < leaf.size_cells; ++dy) {
+        for (int dx = 0; dx < leaf.size_cells; ++dx) {
+          cells.push_back({static_cast<std::uint16_t>(leaf.min_key.x + dx),
+                           static_cast<std::uint16_t>(leaf.min_key.y + dy),
+                           static_cast<std::uint16_t>(leaf.min_key.z + dz)});
+        }
+      }
+    }
+  });
+  return Sorted(cells);
+}
+
+// Octree (Morton) order: compare the highest bit in which two keys differ.
+bool MortonLess(const CellKey& a, const CellKey& b) {
+  for (int bit = 15; bit >= 0; --bit) {
+    for (const auto& [ka, kb] : {std::pair<int, int>{a.z, b.z}, {a.y, b.y}, {a.x, b.x}}) {
+      const int ba = (ka >> bit) & 1;
+      const int bb = (kb >> bit) & 1;
+      if (ba != bb) return ba < bb;
+    }
+  }
+  return false;
+}
+
+TEST(OccupancyMapWholeMapTest, OccupiedListingFollowsTheTreeAsCellsFillAndClear) {
+  OccupancyMap map;
+  // A solid 4 x 4 x 4 cube of hits, seen five times: saturated, its cells merge into one leaf.
+  std::vector<Eigen::Vector3d> cube;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      for (int k = 0; k < 4; ++k) cube.push_back(Cell(16 + i, 8 + j, 8 + k));
+    }
+  }
+  // A wall at x = 10 cm, then points behind it at x = 30 cm: their rays pass the wall's cells,
+  // whose misses turn them free again (one hit +0.85, three misses -1.22).
+  std::vector<Eigen::Vector3d> wall, behind;
+  for (int j = -3; j <= 3; ++j) {
+    for (int k = -3; k <= 3; ++k) {
+      wall.push_back(Cell(10, j, k));
+      behind.push_back(Cell(30, 3 * j, 3 * k));
+    }
+  }
+  const Eigen::Vector3d origin = Cell(0);
+  std::vector<std::vector<Eigen::Vector3d>> views = {cube, cube, cube, cube, cube, wall};
+  for (int i = 0; i < 4; ++i) views.push_back(behind);
+  bool merged_seen = false;
+  size_t most_occupied = 0;
+  for (size_t v = 0; v < views.size(); ++v) {
+    map.Insert(views[v], {}, origin);
+    const std::vector<CellKey> listed = map.CellKeys(CellState::kOccupied);
+    ASSERT_EQ(Sorted(listed), OccupiedCellsOfTheLeaves(map)) << "after view " << v;
+    ASSERT_TRUE(std::is_sorted(listed.begin(), listed.end(), MortonLess))
+        << "after view " << v << ": not in octree order";
+    most_occupied = std::max(most_occupied, listed.size());
+    map.ForEachLeaf([&](const LeafBlock& leaf) {
+      merged_seen |= leaf.size_cells > 1 && leaf.value.state == CellState::kOccupied;
+    });
+  }
+  EXPECT_TRUE(merged_seen) << "the saturated cube should have merged into larger leaves";
+  EXPECT_LT(map.CellKeys(CellState::kOccupied).size(), most_occupied)
+      << "the misses behind the wall should have freed some of its cells";
+  const Eigen::AlignedBox3d box_W(Cell(9) - Eigen::Vector3d::Constant(0.005),
+                                  Cell(17, 9, 9) + Eigen::Vector3d::Constant(0.005));
+  std::vector<CellKey> expected;
+  for (const CellKey& k : map.CellKeys(CellState::kOccupied)) {
+    if (box_W.contains(map.CenterOf(k))) expected.push_back(k);
+  }
+  EXPECT_EQ(map.CellKeys(CellState::kOccupied, box_W), expected) << "the box query of the index";
+}
+
+// --- Cursor -------------------------------------------------------------------------------------
+
+void ExpectSameValue(const std::optional<CellValue>& expected,
+                     const std::optional<CellValue>& actual, const CellKey& key, size_t step) {
+  ASSERT_EQ(expected.has_value(), actual.has_value())
+      << "lookup " << step << " of (" << key.x << ", " << key.y << ", " << key.z << ")";
+  if (!expected) return;
+  ASSERT_EQ(expected->state, actual->state) << "lookup " << step;
+  ASSERT_EQ(expected->probability, actual->probability) << "lookup " << step;
+  ASSERT_EQ(expected->roi_log_odds, actual->roi_log_odds) << "lookup " << step;
+}
+
+TEST(OccupancyMapCursorTest, AnswersEveryLookupAsFindDoes) {
+  const OccupancyMap map = PlaneMap();
+  OccupancyMap::Cursor cursor(map);
+  Rng rng(7);
+  const CellKey start = KeyAt(map, Cell(20, 0, 0));
+  CellKey key = start;
+  size_t found = 0, missing = 0;
+  for (size_t step = 0; step < 20000; ++step) {
+    // Mostly neighbours (the samplers' pattern), sometimes a jump near the plane or anywhere.
+    const double u = rng.Uniform();
+    if (u < 0.8) {
+      const auto& offsets = OccupancyMap::NeighborOffsets18();
+      const Eigen::Vector3i& o = offsets[rng.UniformIndex(offsets.size())];
+      key = {static_cast<std::uint16_t>(key.x + o.x()), static_cast<std::uint16_t>(key.y + o.y()),
+             static_cast<std::uint16_t>(key.z + o.z())};
+    } else if (u < 0.98) {
+      // The plane's free pyramid and beyond: x 5-35 cm, y and z -10-10 cm.
+      key = {static_cast<std::uint16_t>(start.x - 15 + static_cast<int>(rng.UniformIndex(30))),
+             static_cast<std::uint16_t>(start.y - 10 + static_cast<int>(rng.UniformIndex(20))),
+             static_cast<std::uint16_t>(start.z - 10 + static_cast<int>(rng.UniformIndex(20)))};
+    } else {
+      key = {static_cast<std::uint16_t>(rng.UniformIndex(65536)),
+             static_cast<std::uint16_t>(rng.UniformIndex(65536)),
+             static_cast<std::uint16_t>(rng.UniformIndex(65536))};
+    }
+    const std::optional<CellValue> expected = map.Find(key);
+    ASSERT_NO_FATAL_FAILURE(ExpectSameValue(expected, cursor.Find(key), key, step));
+    ASSERT_EQ(cursor.State(key), map.State(key)) << "lookup " << step;
+    (expected ? found : missing) += 1;
+  }
+  EXPECT_GT(found, 5000u) << "the walk should mostly stay in observed space";
+  EXPECT_GT(missing, 100u) << "and leave it sometimes";
+}
+
+TEST(OccupancyMapCursorTest, AnswersAlongARayAndOnAnEmptyMap) {
+  const OccupancyMap map = PlaneMap();
+  OccupancyMap::Cursor cursor(map);
+  const std::vector<CellKey> ray = map.RayKeys(Cell(-5, -3, -2), Cell(60, 9, 4));
+  ASSERT_GT(ray.size(), 50u);
+  for (size_t i = 0; i < ray.size(); ++i) {
+    ASSERT_NO_FATAL_FAILURE(ExpectSameValue(map.Find(ray[i]), cursor.Find(ray[i]), ray[i], i));
+  }
+  const OccupancyMap empty;
+  OccupancyMap::Cursor empty_cursor(empty);
+  EXPECT_FALSE(empty_cursor.Find(ray[0]).has_value());
+  EXPECT_EQ(empty_cursor.State(ray[1]), CellState::kUnknown);
+}
+
 // --- Degenerate input ---------------------------------------------------------------------------
 
 TEST(OccupancyMapDegenerateTest, EmptyCloudIsANoOp) {
