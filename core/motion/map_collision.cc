@@ -24,6 +24,20 @@ void CellRange(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W, double 
   }
 }
 
+// Cells per block edge (a power of two): cell c lies in block c >> kBlockShift (floor division).
+constexpr int kBlockShift = 2;
+constexpr int kBlockCells = 1 << kBlockShift;
+
+VoxelSet BlocksOf(const VoxelSet& cells) {
+  std::vector<Eigen::Vector3i> blocks;
+  blocks.reserve(cells.count());
+  for (const Eigen::Vector3i& cell : cells.Cells()) {
+    blocks.push_back(
+        Eigen::Vector3i(cell.x() >> kBlockShift, cell.y() >> kBlockShift, cell.z() >> kBlockShift));
+  }
+  return VoxelSet::FromCells(cells.resolution_m() * kBlockCells, blocks);
+}
+
 }  // namespace
 
 MapCollisionChecker::MapCollisionChecker(const RobotModel& robot, VoxelSet occupied,
@@ -33,7 +47,8 @@ MapCollisionChecker::MapCollisionChecker(const RobotModel& robot, VoxelSet occup
                     ? occupied.WithMinNeighbors(config.min_occupied_neighbors)
                     : std::move(occupied)),
       config_(config),
-      cell_radius_(0.5 * std::sqrt(3.0) * occupied_.resolution_m()) {
+      cell_radius_(0.5 * std::sqrt(3.0) * occupied_.resolution_m()),
+      blocks_(BlocksOf(occupied_)) {
   config::CheckConfig(config_, "MapCollisionConfig");
   // Distal links first: they are the ones that reach into the plants, so a colliding
   // configuration usually ends the check early.
@@ -46,7 +61,10 @@ bool MapCollisionChecker::InCollision(const Eigen::VectorXd& q) const {
   const std::vector<Pose> T_W_L = robot_->LinkPoses(q);
   for (const LinkPrimitive& shape : shapes_) {
     const Pose T_W_S = T_W_L[static_cast<size_t>(shape.link)] * shape.T_L_S;
-    if (ForEachTouchedCell(shape, T_W_S, [](const Eigen::Vector3i&) { return true; })) return true;
+    if (ForEachTouchedCell(shape, T_W_S, /*any_cell=*/true,
+                           [](const Eigen::Vector3i&) { return true; })) {
+      return true;
+    }
   }
   return false;
 }
@@ -58,7 +76,7 @@ int MapCollisionChecker::ClearCellsTouching(const Eigen::VectorXd& q) {
   const std::vector<Pose> T_W_L = robot_->LinkPoses(q);
   for (const LinkPrimitive& shape : shapes_) {
     ForEachTouchedCell(shape, T_W_L[static_cast<size_t>(shape.link)] * shape.T_L_S,
-                       [&](const Eigen::Vector3i& cell) {
+                       /*any_cell=*/false, [&](const Eigen::Vector3i& cell) {
                          touched.push_back(cell);
                          return false;
                        });
@@ -70,7 +88,7 @@ int MapCollisionChecker::ClearCellsTouching(const Eigen::VectorXd& q) {
 
 template <typename Visit>
 bool MapCollisionChecker::ForEachTouchedCell(const LinkPrimitive& shape, const Pose& T_W_S,
-                                             Visit&& visit) const {
+                                             bool any_cell, Visit&& visit) const {
   const Eigen::Matrix3d R_W_S = T_W_S.linear();
   const Eigen::Matrix3d R_S_W = R_W_S.transpose();
   const Eigen::Vector3d t = T_W_S.translation();
@@ -83,14 +101,37 @@ bool MapCollisionChecker::ForEachTouchedCell(const LinkPrimitive& shape, const P
   const Eigen::Vector3d grow = e + Eigen::Vector3d::Constant(c);
   Eigen::Vector3i lo, hi;
   CellRange(t - grow, t + grow, inv_r, occupied_.cell_bounds(), &lo, &hi);
+  if ((lo.array() > hi.array()).any()) return false;
 
-  // The cell centre in the shape frame.
-  const auto local = [&](const Eigen::Vector3i& cell) -> Eigen::Vector3d {
-    const Eigen::Vector3d p_W = (cell.cast<double>().array() + 0.5).matrix() * r;
+  // A point in the shape frame.
+  const auto local = [&](const Eigen::Vector3d& p_W) -> Eigen::Vector3d {
     return R_S_W * (p_W - t);
   };
-  return occupied_.AnyInRange(lo, hi, [&](const Eigen::Vector3i& cell) {
-    return SquaredDistance(shape, local(cell)) <= c2 && visit(cell);
+  const auto test_cell = [&](const Eigen::Vector3i& cell) {
+    const Eigen::Vector3d p_W = (cell.cast<double>().array() + 0.5).matrix() * r;
+    return SquaredDistance(shape, local(p_W)) <= c2 && visit(cell);
+  };
+  // The centres of a block's cells lie within `reach` of the block's centre. The margin keeps
+  // the block decisions off the boundary, where rounding could disagree with the cell test.
+  const double reach = 0.5 * std::sqrt(3.0) * (kBlockCells - 1) * r;
+  const double margin = 1e-6 * r;
+  const Eigen::Vector3i block_lo(lo.x() >> kBlockShift, lo.y() >> kBlockShift,
+                                 lo.z() >> kBlockShift);
+  const Eigen::Vector3i block_hi(hi.x() >> kBlockShift, hi.y() >> kBlockShift,
+                                 hi.z() >> kBlockShift);
+  return blocks_.AnyInRange(block_lo, block_hi, [&](const Eigen::Vector3i& block) {
+    const Eigen::Vector3d center_W =
+        (block.cast<double>().array() + 0.5).matrix() * (kBlockCells * r);
+    const double d = std::sqrt(SquaredDistance(shape, local(center_W)));
+    if (d > c + reach + margin) return false;  // no cell of the block is within reach
+    const Eigen::Vector3i first = (block * kBlockCells).cwiseMax(lo);
+    const Eigen::Vector3i last =
+        (block * kBlockCells + Eigen::Vector3i::Constant(kBlockCells - 1)).cwiseMin(hi);
+    // Every cell of the block is within reach: one member decides the check.
+    if (any_cell && d + reach < c - margin) {
+      return occupied_.AnyInRange(first, last, [](const Eigen::Vector3i&) { return true; });
+    }
+    return occupied_.AnyInRange(first, last, test_cell);
   });
 }
 

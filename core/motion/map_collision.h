@@ -48,8 +48,13 @@ struct MapCollisionConfig {
 //
 // Per check: forward kinematics, then per primitive (distal links first) the members of the
 // snapshot in the primitive's world AABB grown by that radius, each tested as above; the first hit
-// ends the check. Like every CollisionChecker, not for concurrent use of one object (this one has
-// no mutable state, but the interface promises nothing more).
+// ends the check. The members are visited by blocks of 4 x 4 x 4 cells: a block whose centre is
+// farther from the primitive than the radius plus the block's reach is skipped, and a block near
+// enough that all its cells would count ends the check at once (distance to a convex shape
+// changes by at most the distance moved, and a margin leaves every close call to the cell test),
+// so the answer is the one the cell-by-cell test gives. Like every CollisionChecker, not for
+// concurrent use of one object (this one has no mutable state, but the interface promises nothing
+// more).
 class MapCollisionChecker final : public CollisionChecker {
  public:
   // The robot must outlive the checker; the snapshot is owned (pass an rvalue to move it in). The
@@ -73,14 +78,17 @@ class MapCollisionChecker final : public CollisionChecker {
 
  private:
   // Calls visit(cell) for every snapshot cell the shape at T_W_S touches until visit returns
-  // true; returns whether it did.
+  // true; returns whether it did. With any_cell, a block that lies wholly within reach ends the
+  // call (returning true) without visiting its cells.
   template <typename Visit>
-  bool ForEachTouchedCell(const LinkPrimitive& shape, const Pose& T_W_S, Visit&& visit) const;
+  bool ForEachTouchedCell(const LinkPrimitive& shape, const Pose& T_W_S, bool any_cell,
+                          Visit&& visit) const;
 
   const RobotModel* robot_;
   VoxelSet occupied_;
   MapCollisionConfig config_;
   double cell_radius_;                 // sqrt(3) / 2 * resolution
+  VoxelSet blocks_;                    // the blocks (cell >> 2 per axis) holding a member
   std::vector<LinkPrimitive> shapes_;  // of the moving links, padded, distal links first
 };
 

@@ -285,6 +285,47 @@ TEST(MapCollisionTest, AgreesWithBruteForceOnRandomCellsAndJoints) {
   }
 }
 
+// Solid balls of cells (like fruits and leaf clusters) around the arm: blocks of the checker that
+// are full, partly full and cut by the primitives' surfaces, where its block decisions act.
+TEST(MapCollisionTest, AgreesWithBruteForceOnDenseBlobsAndCountsTheSameTouchedCells) {
+  Rng rng(5);
+  int num_colliding = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<Eigen::Vector3i> cells;
+    for (int blob = 0; blob < 6; ++blob) {
+      const Eigen::Vector3d centre(rng.Uniform(-60, 60), rng.Uniform(-60, 60),
+                                   rng.Uniform(20, 140));
+      const double radius = rng.Uniform(2.0, 9.0);
+      const int reach = static_cast<int>(std::ceil(radius));
+      for (int i = -reach; i <= reach; ++i) {
+        for (int j = -reach; j <= reach; ++j) {
+          for (int k = -reach; k <= reach; ++k) {
+            if (Eigen::Vector3d(i, j, k).norm() > radius) continue;
+            cells.emplace_back(static_cast<int>(std::floor(centre.x())) + i,
+                               static_cast<int>(std::floor(centre.y())) + j,
+                               static_cast<int>(std::floor(centre.z())) + k);
+          }
+        }
+      }
+    }
+    const Eigen::VectorXd q = RandomJoints(StaticArm(), rng);
+    const bool expected = BruteForceCollides(StaticArm(), cells, q, 0.0);
+    ASSERT_EQ(CollidesWith(StaticArm(), cells, q), expected) << "trial " << trial;
+    num_colliding += expected ? 1 : 0;
+
+    // The cells the robot touches, one by one.
+    int touched = 0;
+    for (const Eigen::Vector3i& cell : VoxelSet::FromCells(kResolutionM, cells).Cells()) {
+      touched += BruteForceCollides(StaticArm(), {cell}, q, 0.0) ? 1 : 0;
+    }
+    MapCollisionChecker checker(StaticArm(), VoxelSet::FromCells(kResolutionM, cells), EveryCell());
+    ASSERT_EQ(checker.ClearCellsTouching(q), touched) << "trial " << trial;
+    ASSERT_FALSE(checker.InCollision(q)) << "trial " << trial << ": a touched cell was kept";
+  }
+  EXPECT_GT(num_colliding, 5) << "too few colliding trials to mean anything";
+  EXPECT_LT(num_colliding, 55) << "too few free trials to mean anything";
+}
+
 // --- With a real occupancy map ---------------------------------------------------------------
 
 const Eigen::Vector3d kUpperArmCentre_W(0.2125, kUpperArmY, kUpperArmZ);
