@@ -36,15 +36,30 @@ struct ViewRecord {
   // its number of missing points then; absent for the other branches.
   std::optional<double> target_shape_id;
   std::optional<double> target_missing_points;
-  int contacts = 0;           // robot-plant contact events of the move
-  int clusters = 0;           // clusters (tracked shapes) after this view
-  int active_shapes = 0;      // of those, in the active set
+  int contacts = 0;       // robot-plant contact events of the move
+  int clusters = 0;       // clusters (tracked shapes) after this view
+  int active_shapes = 0;  // of those, in the active set
+  // Since the previous view: planning iterations that executed nothing, and the candidates whose
+  // IK or path failed (in those and in the iteration that chose this view), with the validity
+  // checks their path searches spent.
+  int failed_iterations = 0;
+  int failed_attempts = 0;
+  int failed_checks = 0;
   EvaluationMetrics metrics;  // after this view (flattened into the row)
-  // Wall time (milliseconds): the only columns that vary between runs of the same trial.
+  // Wall time (milliseconds): the only columns that vary between runs of the same trial. They
+  // partition the trial's wall time up to this view (docs/outputs.md), except failed_motion_ms,
+  // which is the failed attempts' share of motion_planning_ms and retry_ms.
+  double setup_ms = 0.0;            // the home view only: world, renderer, maps, planner
+  double retry_ms = 0.0;            // the iterations that executed nothing (planning + motion)
   double planning_ms = 0.0;         // viewpoint planning of the iteration that chose this view
-  double motion_planning_ms = 0.0;  // IK + paths of the candidates tried
+  double motion_planning_ms = 0.0;  // IK + paths of the candidates that iteration tried
+  double failed_motion_ms = 0.0;    // of retry_ms and motion_planning_ms: the failed attempts
+  double execution_ms = 0.0;        // playing the trajectory against the true plants
   double render_ms = 0.0;
-  double mapping_ms = 0.0;  // TSDF, occupancy, surface, shape completion
+  double mapping_ms = 0.0;     // fruit mask, cloud, self-filter, TSDF, occupancy, completion
+  double evaluation_ms = 0.0;  // matching the fits to the ground truth, the metrics
+  double obstacles_ms = 0.0;   // the occupied-cell snapshot for the motion planner
+  double output_ms = 0.0;      // writing views.csv after the previous view, the progress line
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -63,11 +78,21 @@ struct ViewRecord {
     a->Visit("contacts", &contacts);
     a->Visit("clusters", &clusters);
     a->Visit("active_shapes", &active_shapes);
+    a->Visit("failed_iterations", &failed_iterations);
+    a->Visit("failed_attempts", &failed_attempts);
+    a->Visit("failed_checks", &failed_checks);
     metrics.Serialize(a);
+    a->Visit("setup_ms", &setup_ms);
+    a->Visit("retry_ms", &retry_ms);
     a->Visit("planning_ms", &planning_ms);
     a->Visit("motion_planning_ms", &motion_planning_ms);
+    a->Visit("failed_motion_ms", &failed_motion_ms);
+    a->Visit("execution_ms", &execution_ms);
     a->Visit("render_ms", &render_ms);
     a->Visit("mapping_ms", &mapping_ms);
+    a->Visit("evaluation_ms", &evaluation_ms);
+    a->Visit("obstacles_ms", &obstacles_ms);
+    a->Visit("output_ms", &output_ms);
   }
 };
 
@@ -256,6 +281,11 @@ struct TrialTiming {
   std::optional<double> targeted_planning_median_ms;
   int planning_iterations = 0;
   int targeted_iterations = 0;
+  // After the last view's row: the iterations that did not lead to a view (the one whose next
+  // trajectory exceeded the budget, or the failed ones that ended the trial) and the final files.
+  double after_last_view_ms = 0.0;
+  int after_last_view_failed_attempts = 0;
+  int after_last_view_failed_checks = 0;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -265,6 +295,9 @@ struct TrialTiming {
     a->Visit("targeted_planning_median_ms", &targeted_planning_median_ms);
     a->Visit("planning_iterations", &planning_iterations);
     a->Visit("targeted_iterations", &targeted_iterations);
+    a->Visit("after_last_view_ms", &after_last_view_ms);
+    a->Visit("after_last_view_failed_attempts", &after_last_view_failed_attempts);
+    a->Visit("after_last_view_failed_checks", &after_last_view_failed_checks);
   }
 };
 

@@ -181,9 +181,12 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
     double plan_length_s = 0.0;
     int consecutive_failures = 0;
     ViewRecord pending;  // how the robot got to the next view
+    pending.setup_ms = wall.ElapsedMs();
     bool sense = true;
     const Eigen::AlignedBox3d workspace(sc.workspace.min_m, sc.workspace.max_m);
     const Eigen::AlignedBox3d sampling_box = SamplingBox(sc.workspace);
+    // What the iterations since the last view that executed nothing cost.
+    Stopwatch since_view;
 
     while (true) {
       const Pose T_W_C = world->CameraPose(q);
@@ -197,25 +200,33 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
         const SensedView sensed = pipeline->Sense(q, T_W_C, plan_length_s, sensor_rng);
         row.render_ms = sensed.render_ms;
         row.mapping_ms = sensed.mapping_ms;
+        row.evaluation_ms = sensed.evaluation_ms;
         row.metrics = pipeline->evaluation().summary;
         row.clusters = static_cast<int>(reconstruction.tracker().shapes().size());
         row.active_shapes = 0;
         for (const auto& shape : reconstruction.tracker().shapes())
           row.active_shapes += shape.active;
+        // The perceived obstacles for the motion planner (not viewpoint planning time).
+        // Cells the arm touches where it stands are dropped: they cannot keep it from leaving.
+        Stopwatch obstacles_watch;
+        result.cleared_cells +=
+            arm.SetOccupied(mapping::OccupiedVoxels(reconstruction.occupancy()), q);
+        row.obstacles_ms = obstacles_watch.ElapsedMs();
         past.push_back(ExecutedView(T_W_C));
         result.views.push_back(row);
+        Stopwatch output_watch;
         WriteTextFile((dir / "views.csv").string(), config::ToCsv(result.views));
         if (options.progress) options.progress(row, config);
+        pending = ViewRecord();
+        pending.output_ms = output_watch.ElapsedMs();
         if (options.fault.kind != TrialFault::Kind::kNone && row.view == options.fault.view) {
           if (options.fault.kind == TrialFault::Kind::kAbort) std::abort();
           throw std::runtime_error("injected fault (NBVSC_FAULT) at view " +
                                    std::to_string(row.view));
         }
-        // The perceived obstacles for the motion planner (not viewpoint planning time).
-        // Cells the arm touches where it stands are dropped: they cannot keep it from leaving.
-        result.cleared_cells +=
-            arm.SetOccupied(mapping::OccupiedVoxels(reconstruction.occupancy()), q);
+        since_view.Restart();
       }
+      Stopwatch iteration_watch;
 
       // Plan: from "map updated" to "ranked candidate list ready".
       planning::PlanningInput input;
@@ -243,10 +254,14 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
       for (const planning::Viewpoint& candidate : plan.ranked) {
         if (config.max_motion_attempts > 0 && attempts >= config.max_motion_attempts) break;
         ++attempts;
+        Stopwatch attempt_watch;
         const MovePlan move = arm.PlanTo(candidate.T_W_C, q, motion_rng);
         if (!move.planned()) {
           CountFailure(move, &result.motion_failures);
           result.last_motion_failure = move.reason;
+          ++pending.failed_attempts;
+          pending.failed_checks += static_cast<int>(move.plan.validity_checks);
+          pending.failed_motion_ms += attempt_watch.ElapsedMs();
           continue;
         }
         const double duration_s = move.trajectory.duration_s();
@@ -255,11 +270,12 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
           break;
         }
         const double motion_ms = motion_watch.ElapsedMs();
+        Stopwatch execution_watch;
         const sim::ExecutionResult executed = arm.Execute(move.trajectory);
+        pending.execution_ms = execution_watch.ElapsedMs();
         plan_length_s += duration_s;
         q = executed.final_joints;
         result.contacts += executed.contact_events;
-        pending = ViewRecord();
         pending.trajectory_s = duration_s;
         pending.planning_ms = planning_ms;
         pending.motion_planning_ms = motion_ms;
@@ -288,6 +304,8 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
         continue;
       }
       ++result.failed_iterations;
+      ++pending.failed_iterations;
+      pending.retry_ms += iteration_watch.ElapsedMs();
       sense = false;
       if (++consecutive_failures >= config.max_consecutive_failures) {
         result.end_reason =
@@ -300,6 +318,8 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
         break;
       }
     }
+    summary.timing.after_last_view_failed_attempts = pending.failed_attempts;
+    summary.timing.after_last_view_failed_checks = pending.failed_checks;
     result.plan_length_s = plan_length_s;
 
     const Evaluation& evaluation = pipeline->evaluation();
@@ -324,6 +344,7 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
       WritePly((dir / "superellipsoids.ply").string(), shapes);
     }
     summary.metrics = evaluation.summary;
+    summary.timing.after_last_view_ms = since_view.ElapsedMs();
   } catch (const std::exception& e) {
     result.ok = false;
     result.failure = e.what();

@@ -34,7 +34,9 @@ SensedView ViewPipeline::Sense(const Eigen::VectorXd& q, const Pose& T_W_C, doub
   for (const auto f : cloud.is_fruit) view.fruit_points += f;
   view.stages = reconstruction_.AddView(cloud, T_W_C, plan_length_s);
   view.mapping_ms = stopwatch.ElapsedMs();
+  stopwatch.Restart();
   evaluation_ = Evaluate(truth_, reconstruction_.Detections());
+  view.evaluation_ms = stopwatch.ElapsedMs();
   return view;
 }
 

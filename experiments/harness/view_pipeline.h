@@ -18,11 +18,12 @@ namespace nbv::harness {
 
 // What one sensed view did.
 struct SensedView {
-  double render_ms = 0.0;   // wall: colour, depth (and projector) frames with noise
-  double mapping_ms = 0.0;  // wall: mask, cloud, self-filter, maps, shape completion
-  ViewTiming stages;        // the mapping stages apart
-  int fruit_points = 0;     // fruit points of the view's cloud after the self-filter
-  int robot_points = 0;     // points the self-filter removed
+  double render_ms = 0.0;      // wall: colour, depth (and projector) frames with noise
+  double mapping_ms = 0.0;     // wall: mask, cloud, self-filter, maps, shape completion
+  double evaluation_ms = 0.0;  // wall: matching the fits to the ground truth
+  ViewTiming stages;           // the mapping stages apart
+  int fruit_points = 0;        // fruit points of the view's cloud after the self-filter
+  int robot_points = 0;        // points the self-filter removed
 };
 
 // The one path from a camera pose to an evaluated reconstruction, shared by `nbvsc trial` and
