@@ -56,46 +56,52 @@ size_t TsdfMap::Index3Hash::operator()(const Index3& index) const {
   return static_cast<size_t>(h);
 }
 
-// n^3 voxels, x fastest, then y, then z, in zeroed memory from calloc: pages that are never
-// written are never committed (fresh calloc memory is the system's zero pages) and never read,
-// since each row of n voxels along x remembers whether it was written. Allocating a block thus
-// costs no page faults up front, which matters where they are slow (sandboxes, VMs).
+// n^3 voxels, x fastest, then y, then z, stored by rows of n voxels along x: a row gets memory
+// when it is first written (zeroed: unobserved), in chunks of kRowsPerChunk rows, and a row never
+// written has none and reads as absent. A fruit's band touches a few rows of each block it
+// crosses; a block whose whole n^3 voxels were reserved (calloc, 2 MiB) had most of its pages
+// committed anyway, since a 4 KiB page holds 8 rows and the band's rows are spread over them:
+// 129 blocks held ~270 MB in an S2 trial.
 class TsdfMap::Block {
  public:
-  explicit Block(std::int64_t n)
-      : n_(static_cast<size_t>(n)), voxels_(Allocate(n_)), row_written_(n_ * n_, 0) {}
-  Block(const Block& other)
-      : n_(other.n_), voxels_(Allocate(n_)), row_written_(other.row_written_) {
-    for (size_t row = 0; row < row_written_.size(); ++row) {
-      if (row_written_[row] == 0) continue;
-      std::memcpy(voxels_.get() + row * n_, other.voxels_.get() + row * n_, n_ * sizeof(TsdfVoxel));
+  explicit Block(std::int64_t n) : n_(static_cast<size_t>(n)), rows_(n_ * n_, nullptr) {}
+  Block(const Block& other) : n_(other.n_), rows_(n_ * n_, nullptr) {
+    for (size_t row = 0; row < rows_.size(); ++row) {
+      if (other.rows_[row] == nullptr) continue;
+      std::memcpy(NewRow(row), other.rows_[row], n_ * sizeof(TsdfVoxel));
     }
   }
   Block& operator=(const Block&) = delete;
 
   // Row y + n z (n voxels along x), or nullptr when it was never written: all voxels unobserved.
-  const TsdfVoxel* Row(size_t row) const {
-    return row_written_[row] != 0 ? voxels_.get() + row * n_ : nullptr;
-  }
+  const TsdfVoxel* Row(size_t row) const { return rows_[row]; }
   TsdfVoxel& MutableVoxel(size_t row, size_t x) {
-    row_written_[row] = 1;
-    return voxels_[row * n_ + x];
+    TsdfVoxel* voxels = rows_[row] != nullptr ? rows_[row] : NewRow(row);
+    return voxels[x];
+  }
+  size_t MemoryBytes() const {
+    return rows_.capacity() * sizeof(TsdfVoxel*) +
+           chunks_.size() * kRowsPerChunk * n_ * sizeof(TsdfVoxel);
   }
 
  private:
-  struct FreeDeleter {
-    void operator()(TsdfVoxel* p) const { std::free(p); }
-  };
-  static std::unique_ptr<TsdfVoxel[], FreeDeleter> Allocate(size_t n) {
-    // TsdfVoxel is trivial and all-zero bytes are {0.0f, 0.0f}: unobserved.
-    void* memory = std::calloc(n * n * n, sizeof(TsdfVoxel));
-    NBV_CHECK_MSG(memory != nullptr, "out of memory allocating a TSDF block");
-    return std::unique_ptr<TsdfVoxel[], FreeDeleter>(static_cast<TsdfVoxel*>(memory));
+  static constexpr size_t kRowsPerChunk = 32;
+
+  TsdfVoxel* NewRow(size_t row) {
+    if (rows_in_last_chunk_ == kRowsPerChunk || chunks_.empty()) {
+      // Value-initialised: all-zero voxels are {0.0f, 0.0f}, unobserved.
+      chunks_.push_back(std::make_unique<TsdfVoxel[]>(kRowsPerChunk * n_));
+      rows_in_last_chunk_ = 0;
+    }
+    rows_[row] = chunks_.back().get() + rows_in_last_chunk_ * n_;
+    ++rows_in_last_chunk_;
+    return rows_[row];
   }
 
   size_t n_;
-  std::unique_ptr<TsdfVoxel[], FreeDeleter> voxels_;
-  std::vector<std::uint8_t> row_written_;
+  std::vector<TsdfVoxel*> rows_;  // into chunks_; nullptr: never written
+  std::vector<std::unique_ptr<TsdfVoxel[]>> chunks_;
+  size_t rows_in_last_chunk_ = 0;
 };
 
 TsdfMap::~TsdfMap() = default;
@@ -292,8 +298,9 @@ Eigen::Vector3d TsdfMap::VoxelCenter(const Eigen::Vector3d& p_W) const {
 }
 
 size_t TsdfMap::MemoryBytes() const {
-  const size_t n = static_cast<size_t>(config_.block_size_voxels);
-  return blocks_.size() * n * n * n * sizeof(TsdfVoxel);
+  size_t bytes = 0;
+  for (const auto& [index, block] : blocks_) bytes += block->MemoryBytes();
+  return bytes;
 }
 
 std::vector<TsdfMap::Index3> TsdfMap::BlockIndices() const {

@@ -81,14 +81,11 @@ struct TsdfIntegrationSummary {
 // [i, i+1) * voxel_size_m along x, and so on; block b holds the voxels with
 // floor(i / block_size_voxels) == b.x, etc., negative indices included.
 //
-// Memory: each allocated block reserves block_size_voxels^3 * 8 bytes (2 MiB by default) of
-// zeroed memory (calloc), of which the system commits only the pages that are written: voxels are
-// laid out x fastest, and a 4 KiB page holds 8 rows of 64 voxels along x, so a fruit's band
-// commits a fraction of each block it touches. The map remembers which rows were ever written
-// and never reads the others, so queries do not commit them either. One fruit spans 1-8 blocks
-// (8 when it straddles a block corner), a plant's fruit region a few; a stray point (noise that
-// passes the fruit mask) can allocate up to 8 blocks of its own. MemoryBytes() reports the
-// reserved total, an upper bound on what is resident.
+// Memory: a block holds only the rows of block_size_voxels voxels along x that were ever written
+// (512 bytes each at the default 64), allocated 32 rows at a time; the map never reads the other
+// rows, which are unobserved. One fruit spans 1-8 blocks (8 when it straddles a block corner), a
+// plant's fruit region a few; a stray point (noise that passes the fruit mask) can allocate up to
+// 8 blocks of its own. MemoryBytes() reports what the blocks hold.
 //
 // A value type: copies are deep (they copy the written rows), moves are cheap. Integration is
 // deterministic: the same sequence of inputs gives a bit-identical map, and every query that

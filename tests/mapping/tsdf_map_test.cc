@@ -297,8 +297,16 @@ TEST(TsdfMapBlockTest, BlocksAreAllocatedOnFirstTouchAndCounted) {
   // The front of the sphere spans x in [0.46, 0.54] (blocks 1, 2 at 25.6 cm), one block in y, z.
   EXPECT_EQ(map.NumBlocks(), 2u);
   EXPECT_EQ(summary.num_blocks_allocated, 2u);
-  EXPECT_EQ(map.MemoryBytes(), 2u * 64 * 64 * 64 * sizeof(TsdfVoxel));
-  EXPECT_EQ(sizeof(TsdfVoxel), 8u) << "2 MiB per 64^3 block";
+  // Each block: a table of 64 x 64 row pointers, and its written rows (64 voxels of 8 bytes each)
+  // in chunks of 32 rows; a written row holds at least one observed voxel.
+  EXPECT_EQ(sizeof(TsdfVoxel), 8u);
+  const size_t tables = 2 * 64 * 64 * sizeof(TsdfVoxel*);
+  const size_t chunk = 32 * 64 * sizeof(TsdfVoxel);
+  EXPECT_GE(map.MemoryBytes(), tables + 2 * chunk) << "each block holds at least one chunk";
+  EXPECT_LE(map.MemoryBytes(), tables + (map.NumObservedVoxels() / 32 + 2) * chunk)
+      << "more rows than observed voxels";
+  EXPECT_LT(map.MemoryBytes(), 2u * 64 * 64 * 64 * sizeof(TsdfVoxel) / 4)
+      << "a sphere's band should touch a small part of the rows of its two blocks";
 }
 
 TEST(TsdfMapBlockTest, VoxelQueryReportsUnobservedAsEmpty) {
