@@ -46,7 +46,11 @@ motion::ReachabilityResult ArmMotion::Reach(const Pose& T_W_C, const Eigen::Vect
 }
 
 MovePlan ArmMotion::PlanTo(const Pose& T_W_C, const Eigen::VectorXd& q_start, Rng& rng) const {
-  motion::ReachabilityResult reach = Reach(T_W_C, q_start, rng);
+  return PlanTo(Reach(T_W_C, q_start, rng), q_start, rng);
+}
+
+MovePlan ArmMotion::PlanTo(motion::ReachabilityResult reach, const Eigen::VectorXd& q_start,
+                           Rng& rng) const {
   if (!reach.reachable()) {
     MovePlan result;
     result.outcome = MoveOutcome::kUnreachable;

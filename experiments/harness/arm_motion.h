@@ -76,6 +76,10 @@ class ArmMotion {
   // IK, then a path from q_start to the IK goal, then its trajectory. The planner's seed is
   // drawn from rng after the IK candidates.
   MovePlan PlanTo(const Pose& T_W_C, const Eigen::VectorXd& q_start, Rng& rng) const;
+  // The same with the IK already solved (a Reach from q_start against the current obstacles):
+  // unreachable stays unreachable, a reachable goal gets its path; the planner's seed is drawn
+  // from rng.
+  MovePlan PlanTo(motion::ReachabilityResult reach, const Eigen::VectorXd& q_start, Rng& rng) const;
   // A path between two joint vectors and its trajectory (no IK).
   MovePlan PlanBetween(const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
                        std::uint64_t seed) const;

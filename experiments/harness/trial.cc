@@ -236,8 +236,13 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
       input.past = past;
       input.workspace_W = workspace;
       input.sampling_box_W = sampling_box;
+      // The IK solutions of the planner's reachability filter, kept for the move: solving again
+      // would draw other mount positions on a gantry, and a candidate that passed the filter
+      // could come back unreachable.
+      std::vector<std::pair<Pose, motion::ReachabilityResult>> reached;
       input.reachable = [&](const Pose& T_W_candidate) {
-        return arm.Reach(T_W_candidate, q, reach_rng).reachable();
+        reached.emplace_back(T_W_candidate, arm.Reach(T_W_candidate, q, reach_rng));
+        return reached.back().second.reachable();
       };
       Stopwatch planning_watch;
       const planning::PlanningOutput plan = planner->Plan(input, planner_rng);
@@ -255,7 +260,11 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
         if (config.max_motion_attempts > 0 && attempts >= config.max_motion_attempts) break;
         ++attempts;
         Stopwatch attempt_watch;
-        const MovePlan move = arm.PlanTo(candidate.T_W_C, q, motion_rng);
+        const auto solved = std::find_if(reached.begin(), reached.end(), [&](const auto& entry) {
+          return entry.first.matrix() == candidate.T_W_C.matrix();
+        });
+        const MovePlan move = solved != reached.end() ? arm.PlanTo(solved->second, q, motion_rng)
+                                                      : arm.PlanTo(candidate.T_W_C, q, motion_rng);
         if (!move.planned()) {
           CountFailure(move, &result.motion_failures);
           result.last_motion_failure = move.reason;
