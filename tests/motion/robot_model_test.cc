@@ -8,6 +8,7 @@
 #include "core/common/error.h"
 #include "core/common/rng.h"
 #include "core/motion/ur_kinematics.h"
+#include "tests/harness/test_files.h"
 
 namespace nbv::motion {
 namespace {
@@ -120,7 +121,8 @@ TEST(RobotModelTest, MissingUrdfIsInputErrorNamingTheFile) {
 }
 
 TEST(RobotModelTest, MountWithoutArmMountLinkIsRejected) {
-  const std::string path = "/tmp/nbvsc_test_mount_without_attachment.urdf";
+  const std::string path =
+      harness::testing::MakeTempDir("mount_without_attachment") + "/mount.urdf";
   std::ofstream(path) << "<robot name=\"m\"><link name=\"world\"/></robot>\n";
   try {
     RobotModel::Load(path, kModels + "ur5e.urdf");

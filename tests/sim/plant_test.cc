@@ -14,6 +14,7 @@
 #include "core/common/rng.h"
 #include "core/geometry/triangle_mesh.h"
 #include "sim/plant.h"
+#include "tests/harness/test_files.h"
 
 namespace nbv::sim {
 namespace {
@@ -248,7 +249,8 @@ TEST(PepperMeshTest, DeterministicInTheRng) {
 // ------------------------------------------------------------------------------------------------
 // Templates.
 
-// Rows of the reference fruit layout (models/plants/README.md): the fruit offset is centre - plant position.
+// Rows of the reference fruit layout (models/plants/README.md): the fruit offset is centre - plant
+// position.
 struct CsvRow {
   const char* template_name;
   int fruit_index;
@@ -302,9 +304,15 @@ TEST(PlantTemplateTest, AllTemplatesLoadAndReproduceTheReferenceFruits) {
   }
 }
 
-// Writes `text` to a file under /tmp and returns its path.
+// This test's own temporary folder, and the path of <name>.yaml in it.
+std::string TempPath(const std::string& name) {
+  static const std::string dir = harness::testing::MakeTempDir("plant_test");
+  return dir + "/" + name + ".yaml";
+}
+
+// Writes `text` to TempPath(name) and returns the path.
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = "/tmp/nbv_plant_test_" + name + ".yaml";
+  const std::string path = TempPath(name);
   std::ofstream(path) << text;
   return path;
 }
@@ -327,21 +335,19 @@ TEST(PlantTemplateTest, BadTemplatesNameFileLineAndKey) {
       "height_m: 0.8\n"
       "leaf_count: 40\n";
   ExpectInputError(WriteTemp("unknown_key", head + "leaf_colour: green\n"),
-                   {"/tmp/nbv_plant_test_unknown_key.yaml:4:", "leaf_colour", "unknown key"});
+                   {TempPath("unknown_key") + ":4:", "leaf_colour", "unknown key"});
   ExpectInputError(WriteTemp("negative_size", head + "fruits:\n"
                                                      "  - offset_m: [0.1, 0.0, 0.3]\n"
                                                      "    size_m: [0.07, -0.07, 0.08]\n"),
-                   {"/tmp/nbv_plant_test_negative_size.yaml:6:", "fruits[0].size_m", "-0.07"});
+                   {TempPath("negative_size") + ":6:", "fruits[0].size_m", "-0.07"});
   ExpectInputError(WriteTemp("leaf_range", head + "leaf_length_min_m: 0.2\n"
                                                   "leaf_length_max_m: 0.1\n"),
-                   {"/tmp/nbv_plant_test_leaf_range.yaml:5:", "leaf_length_max_m"});
-  ExpectInputError(
-      WriteTemp("outside_canopy", head + "canopy_radius_m: 0.2\n"
-                                         "fruits:\n"
-                                         "  - offset_m: [0.3, 0.0, 0.3]\n"),
-      {"/tmp/nbv_plant_test_outside_canopy.yaml", "fruits[0].offset_m", "canopy_radius_m"});
-  ExpectInputError("/tmp/nbv_plant_test_does_not_exist.yaml",
-                   {"/tmp/nbv_plant_test_does_not_exist.yaml"});
+                   {TempPath("leaf_range") + ":5:", "leaf_length_max_m"});
+  ExpectInputError(WriteTemp("outside_canopy", head + "canopy_radius_m: 0.2\n"
+                                                      "fruits:\n"
+                                                      "  - offset_m: [0.3, 0.0, 0.3]\n"),
+                   {TempPath("outside_canopy"), "fruits[0].offset_m", "canopy_radius_m"});
+  ExpectInputError(TempPath("does_not_exist"), {TempPath("does_not_exist")});
 }
 
 // ------------------------------------------------------------------------------------------------

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/harness/test_files.h"
+
 #include "sim/execution.h"
 #include "sim/labels.h"
 #include "sim/mujoco_internal.h"
@@ -152,7 +154,7 @@ TEST_F(StaticArmCollisionTest, MarginMakesNearMissesCollide) {
 TEST(RobotCollisionRoomTest, WristDrivenIntoTheFloorCollides) {
   // Neither scenario mount lets the arm reach the floor, so this world puts the arm on a 0.2 m
   // pole.
-  const std::string urdf = "/tmp/nbvsc_test_low_pole_" + std::to_string(getpid()) + ".urdf";
+  const std::string urdf = harness::testing::MakeTempDir("low_pole") + "/low_pole.urdf";
   std::ofstream(urdf) << R"(<?xml version="1.0"?>
 <robot name="low_mount">
   <link name="world"/>

@@ -113,10 +113,10 @@ TEST(ScenarioErrorTest, MissingTemplateFileNamesTheKey) {
 
 TEST(ScenarioErrorTest, MissingScenarioFileIsNamed) {
   try {
-    LoadScenario("/tmp/nbvsc_no_such_scenario.yaml");
+    LoadScenario("/nonexistent/nbvsc_no_such_scenario.yaml");
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "/tmp/nbvsc_no_such_scenario.yaml: cannot open file");
+    EXPECT_STREQ(e.what(), "/nonexistent/nbvsc_no_such_scenario.yaml: cannot open file");
   }
 }
 
