@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """What an experiment run cost: per cell (scenario x planner), the trials' wall time (min /
-median / max) and peak memory (max), from the runner's status.csv, plus the totals.
+median / max) and peak memory (max), from the runner's status.csv, plus the totals and, from
+invocations.csv, the wall time of the runner invocations that ran them.
 
 usage: run-stats.py DIR   (the --out folder of `nbvsc run`)
 """
@@ -35,6 +36,18 @@ def main(args):
     print("%d trials, %d complete, %d failed%s; %.0f trial-seconds in all (%.1f min of one core)"
           % (len(rows), sum(r["status"] == "complete" for r in rows), len(failed),
              (" (" + ", ".join(failed) + ")") if failed else "", sum(walls), sum(walls) / 60))
+    invocations_path = os.path.join(args[0], "invocations.csv")
+    if os.path.exists(invocations_path):
+        with open(invocations_path) as f:
+            runs = list(csv.DictReader(f))
+        total = sum(float(r["wall_time_s"]) for r in runs)
+        print("%d runner invocation%s: %s; %.1f min of wall time in all"
+              % (len(runs), "" if len(runs) == 1 else "s",
+                 "; ".join("%s -j %s on %s cores, %s trials in %.1f min%s"
+                           % (r["started_utc"], r["jobs"], r["cores"], r["ran"],
+                              float(r["wall_time_s"]) / 60,
+                              ", stopped by " + r["stopped_by"] if r["stopped_by"] else "")
+                           for r in runs), total / 60))
     return 0
 
 

@@ -33,6 +33,16 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+// The current time, UTC, as ISO 8601 with seconds (a label of the record, never a result).
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -303,9 +313,28 @@ int RunExperiment(const RunnerOptions& options, std::ostream& out, std::ostream&
 
   const BlockedSignals signals;
   const Clock::time_point start = Clock::now();
+  int done = 0, failed = 0;
+  InvocationRecord invocation;
+  invocation.started_utc = UtcNow();
+  invocation.jobs = options.jobs;
+  invocation.cores = AvailableCores();
+  invocation.already_done = already;
+  // Appends this invocation's row to invocations.csv (rows of earlier runs are kept).
+  const auto record_invocation = [&](int stopped_by_signal) {
+    invocation.ran = done + failed;
+    invocation.ok = done;
+    invocation.failed = failed;
+    invocation.stopped_by = stopped_by_signal != 0 ? SignalName(stopped_by_signal) : "";
+    invocation.wall_time_s = SecondsSince(start);
+    const std::string path = (dir / "invocations.csv").string();
+    std::vector<InvocationRecord> rows;
+    if (fs::exists(path))
+      rows = config::FromCsv<InvocationRecord>(config::ReadTextFile(path), path);
+    rows.push_back(invocation);
+    WriteTextFile(path, config::ToCsv(rows));
+  };
   std::map<pid_t, Running> running;
   size_t next = 0;
-  int done = 0, failed = 0;
   double finished_wall_s = 0.0;
   int stopped_by = 0;
   Clock::time_point stop_time;
@@ -426,6 +455,7 @@ int RunExperiment(const RunnerOptions& options, std::ostream& out, std::ostream&
     err << "\n";
   }
   const double elapsed = SecondsSince(start);
+  record_invocation(stopped_by);
   if (stopped_by != 0) {
     out << "stopped by " << SignalName(stopped_by) << " after " << Duration(elapsed) << ": " << done
         << " trials completed in this run, " << static_cast<int>(pending.size()) - done - failed

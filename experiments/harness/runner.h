@@ -80,6 +80,33 @@ struct StatusRecord {
   }
 };
 
+// A row of invocations.csv: one per `nbvsc run` that ran trials (a resumed experiment has
+// several), so that the wall time of the whole experiment stays on record.
+struct InvocationRecord {
+  std::string started_utc;  // ISO 8601, e.g. 2026-12-17T19:40:00Z
+  int jobs = 0;
+  int cores = 0;         // in the runner's affinity mask
+  int already_done = 0;  // trials complete before it started, skipped
+  int ran = 0;           // trials it ran to the end (ok or failed)
+  int ok = 0;
+  int failed = 0;
+  std::string stopped_by;  // the signal that stopped it, empty when it ran to the end
+  double wall_time_s = 0.0;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("started_utc", &started_utc);
+    a->Visit("jobs", &jobs);
+    a->Visit("cores", &cores);
+    a->Visit("already_done", &already_done);
+    a->Visit("ran", &ran);
+    a->Visit("ok", &ok);
+    a->Visit("failed", &failed);
+    a->Visit("stopped_by", &stopped_by);
+    a->Visit("wall_time_s", &wall_time_s);
+  }
+};
+
 struct RunnerOptions {
   std::string experiment_path;
   std::string out_dir;

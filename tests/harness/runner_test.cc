@@ -136,6 +136,17 @@ TEST(RunnerTest, SigkillMidExperimentThenRerunGivesTheUninterruptedResults) {
       << "the complete trial is kept, the partial one rerun:\n"
       << log;
   ExpectSameResults(reference, resumed);
+  // The killed runner left no row; the resumed one records what it did.
+  const auto invocations = config::FromCsv<InvocationRecord>(ReadText(resumed + "/invocations.csv"),
+                                                             resumed + "/invocations.csv");
+  ASSERT_EQ(invocations.size(), 1u);
+  EXPECT_EQ(invocations[0].already_done, 1);
+  EXPECT_EQ(invocations[0].ran, 2);
+  EXPECT_EQ(invocations[0].ok, 2);
+  EXPECT_EQ(invocations[0].jobs, 1);
+  EXPECT_EQ(invocations[0].stopped_by, "");
+  EXPECT_GT(invocations[0].wall_time_s, 0.0);
+  EXPECT_EQ(invocations[0].started_utc.size(), 20u) << invocations[0].started_utc;
 
   // A third run has nothing to do, and says so.
   ASSERT_EQ(RunToEnd(experiment, resumed, 2, dir + "/again.log"), 0);
