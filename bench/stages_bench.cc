@@ -116,8 +116,10 @@ nbv::PointCloud PerceptionCloud(const Fixture& f, const View& view,
   return f.self_filter->Apply(view.q, std::move(cloud)).cloud_W;
 }
 
+// Built once and never destroyed: tearing the renderer's GL context and the world down in static
+// destruction order at exit crashed (SIGSEGV after the results were printed).
 Fixture& Get() {
-  static Fixture f;
+  static Fixture& f = *new Fixture;
   if (f.world) return f;
   f.world = nbv::sim::World::Create(
       nbv::sim::LoadScenario(std::string(NBV_SOURCE_DIR) + "/scenarios/scenario3.yaml"));
