@@ -3,490 +3,55 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <limits>
 #include <memory>
-#include <string>
-#include <string_view>
 #include <unordered_set>
 #include <utility>
 
 #include <octomap/OcTreeKey.h>
-#include <octomap/OcTreeNode.h>
-#include <octomap/OccupancyOcTreeBase.h>
+#include <octomap/octomap_types.h>
 
 #include "core/common/check.h"
 #include "core/config/config_check.h"
+#include "core/mapping/internal/insertion_scratch.h"
+#include "core/mapping/internal/keys.h"
+#include "core/mapping/internal/morton.h"
+#include "core/mapping/internal/ray_trace.h"
+#include "core/mapping/internal/roi_index.h"
+#include "core/mapping/internal/roi_octree.h"
 
 namespace nbv::mapping {
 namespace {
 
+using internal::CenterCoordinate;
+using internal::Compact3;
+using internal::KeyBox;
+using internal::kHitFruit;
+using internal::kHitOther;
+using internal::kKeyCenter;
+using internal::kKindBits;
+using internal::kMiss;
+using internal::kTreeDepth;
+using internal::Morton;
+using internal::RadixSortByMorton;
+using internal::RoiIndex;
+using internal::RoiNode;
+using internal::RoiOcTree;
+using internal::ToCellKey;
+using internal::ToOcTreeKey;
+using internal::TraceRay;
+using internal::UpdateKind;
+using internal::UpdateOccupiedCodes;
+using internal::VisitedCells;
 using octomap::OcTreeKey;
-
-// OctoMap's fixed tree depth: keys have 16 bits per axis.
-constexpr unsigned kTreeDepth = 16;
-constexpr int kKeyCenter = 32768;  // the key of the cell [0, resolution) along an axis
 
 // Coordinates beyond this are garbage (as in TsdfMap): it keeps distances and keys well defined.
 constexpr double kMaxAbsCoordinateM = 1e5;
-
-// The visited-cell bitset of one insertion is used while the box around its rays holds at most
-// this many cells (32 MiB); beyond that (max_range_m of many metres) a hash set takes over.
-constexpr std::uint64_t kMaxVisitedBits = std::uint64_t{1} << 28;
 
 double Logit(double p) { return std::log(p / (1.0 - p)); }
 
 bool IsSane(const Eigen::Vector3d& p) {
   return p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxAbsCoordinateM;
 }
-
-CellKey ToCellKey(const OcTreeKey& k) { return {k[0], k[1], k[2]}; }
-OcTreeKey ToOcTreeKey(const CellKey& k) { return OcTreeKey(k.x, k.y, k.z); }
-
-// 48-bit Morton code of a key: bits 3i, 3i + 1, 3i + 2 hold bit i of x, y, z, so the three bits of
-// level i are OctoMap's child index at that level (x -> 1, y -> 2, z -> 4) and sorting by the code
-// lists cells in octree order.
-std::uint64_t Spread3(std::uint64_t v) {
-  v &= 0xffff;
-  v = (v | (v << 16)) & 0x0000ff0000ffull;
-  v = (v | (v << 8)) & 0x00f00f00f00full;
-  v = (v | (v << 4)) & 0x0c30c30c30c3ull;
-  v = (v | (v << 2)) & 0x249249249249ull;
-  return v;
-}
-
-// The inverse of Spread3.
-std::uint16_t Compact3(std::uint64_t v) {
-  v &= 0x249249249249ull;
-  v = (v | (v >> 2)) & 0x0c30c30c30c3ull;
-  v = (v | (v >> 4)) & 0x00f00f00f00full;
-  v = (v | (v >> 8)) & 0x0000ff0000ffull;
-  v = (v | (v >> 16)) & 0xffffull;
-  return static_cast<std::uint16_t>(v);
-}
-
-std::uint64_t Morton(std::uint16_t x, std::uint16_t y, std::uint16_t z) {
-  return Spread3(x) | (Spread3(y) << 1) | (Spread3(z) << 2);
-}
-std::uint64_t Morton(const OcTreeKey& k) { return Morton(k[0], k[1], k[2]); }
-std::uint64_t Morton(const CellKey& k) { return Morton(k.x, k.y, k.z); }
-
-// What an insertion does to one cell, stored in the two low bits of an update word (the Morton
-// code of the cell above them).
-enum UpdateKind : std::uint64_t { kMiss = 0, kHitOther = 1, kHitFruit = 2 };
-constexpr int kKindBits = 2;
-UpdateKind KindOf(std::uint64_t update) { return static_cast<UpdateKind>(update & 3); }
-
-// Sorts update words by their Morton code (bits 2..49): LSD radix sort, 4 passes of 12 bits.
-void RadixSortByMorton(std::vector<std::uint64_t>* words, std::vector<std::uint64_t>* scratch) {
-  constexpr int kDigitBits = 12;
-  constexpr size_t kBuckets = size_t{1} << kDigitBits;
-  scratch->resize(words->size());
-  std::vector<size_t> counts(kBuckets);
-  for (int pass = 0; pass < 4; ++pass) {
-    const int shift = kKindBits + pass * kDigitBits;
-    std::fill(counts.begin(), counts.end(), 0);
-    for (const std::uint64_t w : *words) ++counts[(w >> shift) & (kBuckets - 1)];
-    size_t sum = 0;
-    for (size_t& c : counts) sum += std::exchange(c, sum);
-    for (const std::uint64_t w : *words) (*scratch)[counts[(w >> shift) & (kBuckets - 1)]++] = w;
-    words->swap(*scratch);
-  }
-}
-
-// --- The octree -------------------------------------------------------------------------------
-
-// An occupancy node with the ROI log-odds (float, like OctoMap's occupancy log-odds; it fits in
-// the padding of OcTreeNode, so a node stays 16 bytes).
-class RoiNode : public octomap::OcTreeNode {
- public:
-  RoiNode() = default;
-  // Deep copy that keeps the node type: OcTreeDataNode's copy constructor would clone the
-  // children as plain data nodes, dropping their ROI values. The tree's copy constructor uses it.
-  RoiNode(const RoiNode& other) : octomap::OcTreeNode(), roi_log_odds_(other.roi_log_odds_) {
-    value = other.value;
-    if (other.children != nullptr) {
-      allocChildren();
-      for (int i = 0; i < 8; ++i) {
-        if (other.children[i] != nullptr) {
-          children[i] = new RoiNode(*static_cast<const RoiNode*>(other.children[i]));
-        }
-      }
-    }
-  }
-  RoiNode& operator=(const RoiNode&) = delete;
-
-  // Used by OctoMap's pruning (isNodeCollapsible) and expansion through the node type: both
-  // layers must agree for children to merge, and both are copied.
-  bool operator==(const RoiNode& other) const {
-    return value == other.value && roi_log_odds_ == other.roi_log_odds_;
-  }
-  void copyData(const RoiNode& from) {
-    value = from.value;
-    roi_log_odds_ = from.roi_log_odds_;
-  }
-
-  float roi_log_odds() const { return roi_log_odds_; }
-  void set_roi_log_odds(float l) { roi_log_odds_ = l; }
-
-  // Inner node: the maximum of the children in both layers (OctoMap's conservative rule).
-  void UpdateFromChildren() {
-    float occupancy = -std::numeric_limits<float>::max();
-    float roi = -std::numeric_limits<float>::max();
-    for (int i = 0; i < 8; ++i) {
-      if (children[i] == nullptr) continue;
-      const RoiNode* child = static_cast<const RoiNode*>(children[i]);
-      occupancy = std::max(occupancy, child->value);
-      roi = std::max(roi, child->roi_log_odds_);
-    }
-    value = occupancy;
-    roi_log_odds_ = roi;
-  }
-
- private:
-  float roi_log_odds_ = 0.0f;
-};
-
-// The occupancy octree over RoiNode. OctoMap's own update functions are not used: ApplySorted
-// updates a whole insertion in one pass over the tree, with OctoMap's rules for each cell (add
-// the log-odds, clamp; expand merged nodes before changing them; prune on the way back up).
-class RoiOcTree final : public octomap::OccupancyOcTreeBase<RoiNode> {
- public:
-  // Per-kind log-odds updates and the clamping bounds of both layers.
-  struct Rules {
-    float occupancy_delta[3];
-    float roi_delta[3];
-    float occupancy_min, occupancy_max;
-    float roi_min, roi_max;
-  };
-
-  RoiOcTree(double resolution_m, const Rules& rules)
-      : octomap::OccupancyOcTreeBase<RoiNode>(resolution_m), rules_(rules) {}
-  RoiOcTree(const RoiOcTree&) = default;
-
-  // No registration with AbstractOcTree's type registry: nothing reads or writes .ot files.
-  RoiOcTree* create() const override { return new RoiOcTree(resolution, rules_); }
-  std::string getTreeType() const override { return "NbvRoiOcTree"; }
-
-  // The cells whose occupancy crossed 0.5 in one ApplySorted: Morton codes, ascending.
-  struct OccupiedChanges {
-    std::vector<std::uint64_t> added;    // now occupied, before not
-    std::vector<std::uint64_t> removed;  // before occupied, now not
-  };
-
-  // Applies update words (Morton code << 2 | kind), sorted by code, one per cell. Returns the
-  // number of cells that were not in the tree before; lists the cells that became occupied or
-  // stopped being occupied in *changes (cleared first).
-  size_t ApplySorted(const std::vector<std::uint64_t>& updates, OccupiedChanges* changes) {
-    changes->added.clear();
-    changes->removed.clear();
-    changes_ = changes;
-    if (updates.empty()) return 0;
-    size_t num_new = 0;
-    bool root_created = false;
-    if (root == nullptr) {
-      root = new RoiNode();
-      ++tree_size;
-      root_created = true;
-      num_new = updates.size();
-    }
-    ApplyRecurs(root, root_created, 0, updates.data(), updates.data() + updates.size(), &num_new);
-    return num_new;
-  }
-
-  // Calls visit(node, min_key, depth) for every leaf whose cube intersects the key box [lo, hi],
-  // in octree order.
-  template <typename Visit>
-  void VisitLeaves(const OcTreeKey& lo, const OcTreeKey& hi, Visit&& visit) const {
-    if (root != nullptr) VisitRecurs(root, OcTreeKey(0, 0, 0), 0, lo, hi, visit);
-  }
-
- private:
-  static std::uint64_t CellsBelow(unsigned depth) {
-    return std::uint64_t{1} << (3 * (kTreeDepth - depth));
-  }
-
-  // Applies one update to a node that stands for the cells first_code .. first_code + cells - 1
-  // (a cell, or a merged node) and records their change of occupancy, if any.
-  void ApplyToNode(RoiNode* node, UpdateKind kind, std::uint64_t first_code, std::uint64_t cells) {
-    const bool was_occupied = node->getLogOdds() > 0.0f;
-    ApplyToNode(node, kind);
-    const bool is_occupied = node->getLogOdds() > 0.0f;
-    if (was_occupied == is_occupied) return;
-    std::vector<std::uint64_t>& list = is_occupied ? changes_->added : changes_->removed;
-    for (std::uint64_t i = 0; i < cells; ++i) list.push_back(first_code + i);
-  }
-
-  void ApplyToNode(RoiNode* node, UpdateKind kind) const {
-    const float occupancy = node->getLogOdds() + rules_.occupancy_delta[kind];
-    node->setLogOdds(std::clamp(occupancy, rules_.occupancy_min, rules_.occupancy_max));
-    if (rules_.roi_delta[kind] != 0.0f) {
-      const float roi = node->roi_log_odds() + rules_.roi_delta[kind];
-      node->set_roi_log_odds(std::clamp(roi, rules_.roi_min, rules_.roi_max));
-    }
-  }
-
-  // True when no update in [begin, end) changes the node: each pushes a layer that is already at
-  // its bound in that direction (OctoMap's early abort for saturated cells).
-  bool AllNoOps(const RoiNode* node, const std::uint64_t* begin, const std::uint64_t* end) const {
-    const float occupancy = node->getLogOdds();
-    const float roi = node->roi_log_odds();
-    for (const std::uint64_t* it = begin; it != end; ++it) {
-      const UpdateKind kind = KindOf(*it);
-      const float d = rules_.occupancy_delta[kind];
-      if (!((d >= 0.0f && occupancy >= rules_.occupancy_max) ||
-            (d <= 0.0f && occupancy <= rules_.occupancy_min))) {
-        return false;
-      }
-      const float r = rules_.roi_delta[kind];
-      if (!(r == 0.0f || (r > 0.0f && roi >= rules_.roi_max) ||
-            (r < 0.0f && roi <= rules_.roi_min))) {
-        return false;
-      }
-    }
-    return true;
-  }
-
-  static bool AllSameKind(const std::uint64_t* begin, const std::uint64_t* end) {
-    const UpdateKind kind = KindOf(*begin);
-    return std::all_of(begin, end, [kind](std::uint64_t w) { return KindOf(w) == kind; });
-  }
-
-  // node is at `depth` (0: root) and [begin, end) are the updates of cells below it.
-  void ApplyRecurs(RoiNode* node, bool just_created, unsigned depth, const std::uint64_t* begin,
-                   const std::uint64_t* end, size_t* num_new) {
-    if (depth == kTreeDepth) {
-      NBV_DCHECK(end - begin == 1);
-      ApplyToNode(node, KindOf(*begin), *begin >> kKindBits, 1);
-      return;
-    }
-    if (!nodeHasChildren(node)) {
-      // A merged node (or one just created): all its cells have its value.
-      if (!just_created && AllNoOps(node, begin, end)) return;
-      // Every cell below gets the same update: they stay equal, so the node stays merged.
-      const std::uint64_t cells = CellsBelow(depth);
-      if (static_cast<std::uint64_t>(end - begin) == cells && AllSameKind(begin, end)) {
-        ApplyToNode(node, KindOf(*begin), (*begin >> kKindBits) & ~(cells - 1), cells);
-        return;
-      }
-    }
-    const int shift = kKindBits + 3 * static_cast<int>(kTreeDepth - 1 - depth);
-    const std::uint64_t below_mask = (std::uint64_t{1} << shift) - 1;
-    for (const std::uint64_t* it = begin; it != end;) {
-      const unsigned pos = static_cast<unsigned>((*it >> shift) & 7);
-      const std::uint64_t* run_end = std::upper_bound(it, end, *it | below_mask);
-      bool created = false;
-      if (!nodeChildExists(node, pos)) {
-        if (!nodeHasChildren(node) && !just_created) {
-          expandNode(node);  // a merged node: its children take its value
-        } else {
-          createNodeChild(node, pos);
-          created = true;
-          if (!just_created) *num_new += static_cast<size_t>(run_end - it);
-        }
-      }
-      ApplyRecurs(getNodeChild(node, pos), created, depth + 1, it, run_end, num_new);
-      it = run_end;
-    }
-    if (!pruneNode(node)) node->UpdateFromChildren();
-  }
-
-  template <typename Visit>
-  void VisitRecurs(const RoiNode* node, const OcTreeKey& min_key, unsigned depth,
-                   const OcTreeKey& lo, const OcTreeKey& hi, Visit& visit) const {
-    const int size = 1 << (kTreeDepth - depth);
-    for (int axis = 0; axis < 3; ++axis) {
-      if (min_key[axis] + size - 1 < lo[axis] || min_key[axis] > hi[axis]) return;
-    }
-    if (!nodeHasChildren(node)) {
-      visit(*node, min_key, depth);
-      return;
-    }
-    const int half = size / 2;
-    for (unsigned pos = 0; pos < 8; ++pos) {
-      if (!nodeChildExists(node, pos)) continue;
-      OcTreeKey child_key = min_key;
-      for (int axis = 0; axis < 3; ++axis) {
-        if (pos & (1u << axis))
-          child_key[axis] = static_cast<octomap::key_type>(child_key[axis] + half);
-      }
-      VisitRecurs(getNodeChild(node, pos), child_key, depth + 1, lo, hi, visit);
-    }
-  }
-
-  Rules rules_;
-  OccupiedChanges* changes_ = nullptr;  // of the ApplySorted in progress
-};
-
-// --- Insertion scratch ------------------------------------------------------------------------
-
-// An inclusive box of keys, empty until extended.
-struct KeyBox {
-  OcTreeKey lo{65535, 65535, 65535};
-  OcTreeKey hi{0, 0, 0};
-  bool empty = true;
-
-  void Extend(const OcTreeKey& k) {
-    for (int axis = 0; axis < 3; ++axis) {
-      lo[axis] = std::min(lo[axis], k[axis]);
-      hi[axis] = std::max(hi[axis], k[axis]);
-    }
-    empty = false;
-  }
-  void Extend(const KeyBox& other) {
-    if (other.empty) return;
-    Extend(other.lo);
-    Extend(other.hi);
-  }
-  // One more cell on every side, within the key space.
-  KeyBox Grown() const {
-    KeyBox grown = *this;
-    for (int axis = 0; axis < 3; ++axis) {
-      grown.lo[axis] = static_cast<octomap::key_type>(std::max(int{lo[axis]} - 1, 0));
-      grown.hi[axis] = static_cast<octomap::key_type>(std::min(int{hi[axis]} + 1, 65535));
-    }
-    return grown;
-  }
-};
-
-// The set of cells an insertion has touched: a bitset over the key box of its rays, with a hash
-// set for anything outside (or for boxes too large for the bitset).
-//
-// The bitset lives in calloc'ed memory, which the system hands out as untouched zero pages, and
-// is cleared word by word after use (the words an insertion dirtied are listed): zero-filling the
-// whole box for every insertion (up to 32 MiB at a 3 m range) cost more than the insertion's
-// rays, and committed every page of the box.
-class VisitedCells {
- public:
-  VisitedCells() = default;
-  VisitedCells(const VisitedCells&) = delete;
-  VisitedCells& operator=(const VisitedCells&) = delete;
-
-  void Reset(const KeyBox& box) {
-    NBV_DCHECK(!box.empty);
-    for (const std::uint64_t w : dirty_words_) bits_[w] = 0;
-    dirty_words_.clear();
-    overflow_.clear();
-    lo_ = box.lo;
-    for (int axis = 0; axis < 3; ++axis) {
-      dims_[axis] = std::uint64_t{box.hi[axis]} - box.lo[axis] + 1;
-    }
-    const std::uint64_t cells = dims_[0] * dims_[1] * dims_[2];
-    use_bits_ = cells <= kMaxVisitedBits;
-    if (!use_bits_) return;
-    const std::uint64_t words = (cells + 63) / 64;
-    if (words > capacity_words_) {
-      bits_.reset(static_cast<std::uint64_t*>(std::calloc(words, sizeof(std::uint64_t))));
-      NBV_CHECK_MSG(bits_ != nullptr, "out of memory allocating an insertion's visited cells");
-      capacity_words_ = words;
-    }
-  }
-
-  // True if the cell was not in the set.
-  bool Insert(const OcTreeKey& k) {
-    if (use_bits_) {
-      const std::uint64_t x = std::uint64_t{k[0]} - lo_[0];
-      const std::uint64_t y = std::uint64_t{k[1]} - lo_[1];
-      const std::uint64_t z = std::uint64_t{k[2]} - lo_[2];
-      // Unsigned wrap-around makes keys below lo_ large: one comparison per axis.
-      if (x < dims_[0] && y < dims_[1] && z < dims_[2]) {
-        const std::uint64_t i = (z * dims_[1] + y) * dims_[0] + x;
-        const std::uint64_t bit = std::uint64_t{1} << (i & 63);
-        std::uint64_t& word = bits_[i >> 6];
-        if (word & bit) return false;
-        if (word == 0) dirty_words_.push_back(i >> 6);
-        word |= bit;
-        return true;
-      }
-    }
-    return overflow_.insert(Morton(k)).second;
-  }
-
- private:
-  struct FreeDeleter {
-    void operator()(std::uint64_t* p) const { std::free(p); }
-  };
-
-  OcTreeKey lo_;
-  std::uint64_t dims_[3] = {0, 0, 0};
-  bool use_bits_ = false;
-  std::unique_ptr<std::uint64_t[], FreeDeleter> bits_;
-  std::uint64_t capacity_words_ = 0;
-  std::vector<std::uint64_t> dirty_words_;  // words of bits_ that are not zero
-  std::unordered_set<std::uint64_t> overflow_;
-};
-
-// --- ROI index --------------------------------------------------------------------------------
-
-// ROI cell centres grouped in buckets of 8^3 cells, each with the tight box of its centres, for
-// distance-to-nearest queries within a radius.
-class RoiIndex {
- public:
-  void Build(std::vector<CellKey> keys,
-             const std::function<Eigen::Vector3d(const CellKey&)>& center) {
-    buckets_.clear();
-    centers_W_.clear();
-    auto bucket_of = [](const CellKey& k) {
-      return ((std::uint64_t{k.x} >> 3) << 26) | ((std::uint64_t{k.y} >> 3) << 13) | (k.z >> 3u);
-    };
-    std::sort(keys.begin(), keys.end(), [&](const CellKey& a, const CellKey& b) {
-      const std::uint64_t ba = bucket_of(a);
-      const std::uint64_t bb = bucket_of(b);
-      return ba != bb ? ba < bb : a < b;
-    });
-    centers_W_.reserve(keys.size());
-    for (size_t i = 0; i < keys.size(); ++i) {
-      if (i == 0 || bucket_of(keys[i]) != bucket_of(keys[i - 1])) {
-        buckets_.push_back({Eigen::AlignedBox3d(), centers_W_.size(), centers_W_.size()});
-      }
-      centers_W_.push_back(center(keys[i]));
-      buckets_.back().box_W.extend(centers_W_.back());
-      buckets_.back().end = centers_W_.size();
-    }
-  }
-
-  // Squared distance from p_W to the nearest centre if it is < radius_m^2, else radius_m^2.
-  double NearestSquaredDistance(const Eigen::Vector3d& p_W, double radius_m) const {
-    double best2 = radius_m * radius_m;
-    if (buckets_.empty()) return best2;
-    // The bucket nearest to p first, for a small bound; then the others it does not exclude.
-    size_t nearest = 0;
-    double nearest2 = std::numeric_limits<double>::infinity();
-    for (size_t b = 0; b < buckets_.size(); ++b) {
-      const double d2 = buckets_[b].box_W.squaredExteriorDistance(p_W);
-      if (d2 < nearest2) {
-        nearest2 = d2;
-        nearest = b;
-      }
-    }
-    if (nearest2 >= best2) return best2;
-    Scan(buckets_[nearest], p_W, &best2);
-    for (size_t b = 0; b < buckets_.size(); ++b) {
-      if (b == nearest || buckets_[b].box_W.squaredExteriorDistance(p_W) >= best2) continue;
-      Scan(buckets_[b], p_W, &best2);
-    }
-    return best2;
-  }
-
-  size_t MemoryBytes() const {
-    return buckets_.capacity() * sizeof(Bucket) + centers_W_.capacity() * sizeof(Eigen::Vector3d);
-  }
-
- private:
-  struct Bucket {
-    Eigen::AlignedBox3d box_W;
-    size_t begin;
-    size_t end;
-  };
-
-  void Scan(const Bucket& bucket, const Eigen::Vector3d& p_W, double* best2) const {
-    for (size_t i = bucket.begin; i < bucket.end; ++i) {
-      *best2 = std::min(*best2, (centers_W_[i] - p_W).squaredNorm());
-    }
-  }
-
-  std::vector<Bucket> buckets_;
-  std::vector<Eigen::Vector3d> centers_W_;
-};
 
 RoiOcTree::Rules MakeRules(const OccupancyConfig& c) {
   RoiOcTree::Rules rules;
@@ -523,96 +88,10 @@ octomap::point3d ToPoint3d(const Eigen::Vector3d& p) {
 
 Eigen::Vector3d ToEigen(const octomap::point3d& p) { return {p.x(), p.y(), p.z()}; }
 
-// The centre of cell k along an axis, as OctoMap's keyToCoord computes it.
-double CenterCoordinate(int k, double resolution_m) {
-  return (k - kKeyCenter + 0.5) * resolution_m;
-}
-
-// Calls visit(key) for exactly the cells that OctoMap's computeRayKeys lists for the segment from
-// origin to the centre of cell end_key, in the same order: the origin cell (included) up to the
-// end cell (excluded), by the same 3D DDA (Amanatides & Woo) with the same float and double
-// arithmetic, so that ties (rays through cell edges) break the same way. It skips OctoMap's
-// intermediate key buffer and keeps the loop in registers: insertion spends most of its time here.
-// origin_key must be the key of origin (its float coordinates).
-template <typename Visit>
-void TraceRay(const octomap::point3d& origin, const OcTreeKey& origin_key, const OcTreeKey& end_key,
-              double resolution_m, Visit&& visit) {
-  if (origin_key == end_key) return;
-  const octomap::point3d end(static_cast<float>(CenterCoordinate(end_key[0], resolution_m)),
-                             static_cast<float>(CenterCoordinate(end_key[1], resolution_m)),
-                             static_cast<float>(CenterCoordinate(end_key[2], resolution_m)));
-  octomap::point3d direction = end - origin;
-  const float length = static_cast<float>(direction.norm());
-  direction /= length;
-  int step[3];
-  double t_max[3];
-  double t_delta[3];
-  for (unsigned axis = 0; axis < 3; ++axis) {
-    step[axis] = direction(axis) > 0.0 ? 1 : (direction(axis) < 0.0 ? -1 : 0);
-    if (step[axis] != 0) {
-      const double border = CenterCoordinate(origin_key[axis], resolution_m) +
-                            static_cast<float>(step[axis] * resolution_m * 0.5);
-      t_max[axis] = (border - origin(axis)) / direction(axis);
-      t_delta[axis] = resolution_m / std::fabs(direction(axis));
-    } else {
-      t_max[axis] = std::numeric_limits<double>::max();
-      t_delta[axis] = std::numeric_limits<double>::max();
-    }
-  }
-  // Scalars rather than arrays indexed by the axis keep the loop in registers.
-  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
-  const double dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
-  OcTreeKey key = origin_key;
-  visit(key);
-  while (true) {
-    if (tx < ty) {
-      if (tx < tz) {
-        key[0] = static_cast<octomap::key_type>(key[0] + step[0]);
-        tx += dx;
-      } else {
-        key[2] = static_cast<octomap::key_type>(key[2] + step[2]);
-        tz += dz;
-      }
-    } else if (ty < tz) {
-      key[1] = static_cast<octomap::key_type>(key[1] + step[1]);
-      ty += dy;
-    } else {
-      key[2] = static_cast<octomap::key_type>(key[2] + step[2]);
-      tz += dz;
-    }
-    if (key == end_key) return;
-    // Past the end without meeting its cell (rounding): stop, as OctoMap does.
-    if (std::min({tx, ty, tz}) > length) return;
-    visit(key);
-  }
-}
-
 // OctoMap's key ray, reused per thread: constructing one allocates and clears 100000 keys.
 octomap::KeyRay& ThreadKeyRay() {
   thread_local octomap::KeyRay ray;
   return ray;
-}
-
-// codes minus changes.removed (a subset of codes) plus changes.added (disjoint from codes), all
-// ascending; scratch is reused memory.
-void UpdateOccupiedCodes(const RoiOcTree::OccupiedChanges& changes,
-                         std::vector<std::uint64_t>* codes, std::vector<std::uint64_t>* scratch) {
-  if (changes.added.empty() && changes.removed.empty()) return;
-  scratch->clear();
-  scratch->reserve(codes->size() + changes.added.size());
-  auto removed = changes.removed.begin();
-  auto added = changes.added.begin();
-  for (const std::uint64_t code : *codes) {
-    if (removed != changes.removed.end() && *removed == code) {
-      ++removed;
-      continue;
-    }
-    while (added != changes.added.end() && *added < code) scratch->push_back(*added++);
-    scratch->push_back(code);
-  }
-  scratch->insert(scratch->end(), added, changes.added.end());
-  NBV_DCHECK(removed == changes.removed.end());
-  codes->swap(*scratch);
 }
 
 }  // namespace

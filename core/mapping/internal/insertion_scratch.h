@@ -1,0 +1,119 @@
+#pragma once
+
+// The scratch of one OccupancyMap::Insert (occupancy_map.cc): the key box of its rays and the set
+// of cells it has touched. For core/mapping only.
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <unordered_set>
+#include <vector>
+
+#include "core/common/check.h"
+#include "core/mapping/internal/keys.h"
+#include "core/mapping/internal/morton.h"
+
+namespace nbv::mapping::internal {
+
+// The visited-cell bitset of one insertion is used while the box around its rays holds at most
+// this many cells (32 MiB); beyond that (max_range_m of many metres) a hash set takes over.
+constexpr std::uint64_t kMaxVisitedBits = std::uint64_t{1} << 28;
+
+// An inclusive box of keys, empty until extended.
+struct KeyBox {
+  OcTreeKey lo{65535, 65535, 65535};
+  OcTreeKey hi{0, 0, 0};
+  bool empty = true;
+
+  void Extend(const OcTreeKey& k) {
+    for (int axis = 0; axis < 3; ++axis) {
+      lo[axis] = std::min(lo[axis], k[axis]);
+      hi[axis] = std::max(hi[axis], k[axis]);
+    }
+    empty = false;
+  }
+  void Extend(const KeyBox& other) {
+    if (other.empty) return;
+    Extend(other.lo);
+    Extend(other.hi);
+  }
+  // One more cell on every side, within the key space.
+  KeyBox Grown() const {
+    KeyBox grown = *this;
+    for (int axis = 0; axis < 3; ++axis) {
+      grown.lo[axis] = static_cast<octomap::key_type>(std::max(int{lo[axis]} - 1, 0));
+      grown.hi[axis] = static_cast<octomap::key_type>(std::min(int{hi[axis]} + 1, 65535));
+    }
+    return grown;
+  }
+};
+
+// The set of cells an insertion has touched: a bitset over the key box of its rays, with a hash
+// set for anything outside (or for boxes too large for the bitset).
+//
+// The bitset lives in calloc'ed memory, which the system hands out as untouched zero pages, and
+// is cleared word by word after use (the words an insertion dirtied are listed): zero-filling the
+// whole box for every insertion (up to 32 MiB at a 3 m range) cost more than the insertion's
+// rays, and committed every page of the box.
+class VisitedCells {
+ public:
+  VisitedCells() = default;
+  VisitedCells(const VisitedCells&) = delete;
+  VisitedCells& operator=(const VisitedCells&) = delete;
+
+  void Reset(const KeyBox& box) {
+    NBV_DCHECK(!box.empty);
+    for (const std::uint64_t w : dirty_words_) bits_[w] = 0;
+    dirty_words_.clear();
+    overflow_.clear();
+    lo_ = box.lo;
+    for (int axis = 0; axis < 3; ++axis) {
+      dims_[axis] = std::uint64_t{box.hi[axis]} - box.lo[axis] + 1;
+    }
+    const std::uint64_t cells = dims_[0] * dims_[1] * dims_[2];
+    use_bits_ = cells <= kMaxVisitedBits;
+    if (!use_bits_) return;
+    const std::uint64_t words = (cells + 63) / 64;
+    if (words > capacity_words_) {
+      bits_.reset(static_cast<std::uint64_t*>(std::calloc(words, sizeof(std::uint64_t))));
+      NBV_CHECK_MSG(bits_ != nullptr, "out of memory allocating an insertion's visited cells");
+      capacity_words_ = words;
+    }
+  }
+
+  // True if the cell was not in the set.
+  bool Insert(const OcTreeKey& k) {
+    if (use_bits_) {
+      const std::uint64_t x = std::uint64_t{k[0]} - lo_[0];
+      const std::uint64_t y = std::uint64_t{k[1]} - lo_[1];
+      const std::uint64_t z = std::uint64_t{k[2]} - lo_[2];
+      // Unsigned wrap-around makes keys below lo_ large: one comparison per axis.
+      if (x < dims_[0] && y < dims_[1] && z < dims_[2]) {
+        const std::uint64_t i = (z * dims_[1] + y) * dims_[0] + x;
+        const std::uint64_t bit = std::uint64_t{1} << (i & 63);
+        std::uint64_t& word = bits_[i >> 6];
+        if (word & bit) return false;
+        if (word == 0) dirty_words_.push_back(i >> 6);
+        word |= bit;
+        return true;
+      }
+    }
+    return overflow_.insert(Morton(k)).second;
+  }
+
+ private:
+  struct FreeDeleter {
+    void operator()(std::uint64_t* p) const { std::free(p); }
+  };
+
+  OcTreeKey lo_;
+  std::uint64_t dims_[3] = {0, 0, 0};
+  bool use_bits_ = false;
+  std::unique_ptr<std::uint64_t[], FreeDeleter> bits_;
+  std::uint64_t capacity_words_ = 0;
+  std::vector<std::uint64_t> dirty_words_;  // words of bits_ that are not zero
+  std::unordered_set<std::uint64_t> overflow_;
+};
+
+}  // namespace nbv::mapping::internal
