@@ -134,9 +134,13 @@ struct OccupancyInsertionSummary {
 //   the cell is a fruit cell if any of its points is a fruit point. Each such cell gets a hit,
 //   and every cell that the ray from the origin to the cell's centre crosses before it gets a
 //   miss: exactly the cells of OctoMap's computeRayKeys (see RayKeys).
-// - A point beyond max_range_m is cut to the point at max_range_m on its ray; the rays to the
+// - A point beyond max_range_m is cut to the point at max_range_m on its own ray; the rays to the
 //   centres of the (distinct) cells of those cut-off points give misses, the cut-off cells
-//   nothing. (OctoMap casts to the cut-off point itself; the centre lets rays be shared.)
+//   nothing. (OctoMap with discretize first snaps each point to its cell's centre and tests the
+//   centre: a cell whose centre is within maxrange is a hit; for a centre beyond, the ray to the
+//   centre is cut at maxrange and cast to the cut-off point itself, its cell getting nothing. Ours
+//   tests each point, cuts a far point on its own ray and casts to the centre of the cut-off
+//   cell, so that the points cut off within one cell share one ray.)
 // - Each cell is updated at most once per call, and a hit wins over a miss (as in OctoMap).
 // - Hit cells also get their ROI update (OccupancyConfig::roi_prob_*); other cells keep theirs.
 // The cost grows with the free volume seen, ~40-55 ns per free cell on one core: ~40 ms for a
