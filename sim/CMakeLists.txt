@@ -13,5 +13,5 @@ nbv_add_library(nbv_sim
     robot_collision.cc
     execution.cc
   PUBLIC_DEPS nbv_common nbv_geometry nbv_config nbv_perception nbv_motion
-  # OSMesa first: it must provide gl* before any libGL is loaded (STACK.md).
+  # OSMesa first: the gl* functions must resolve to OSMesa's, before any other libGL loads.
   PRIVATE_DEPS PkgConfig::OSMESA mujoco::mujoco)

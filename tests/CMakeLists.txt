@@ -34,7 +34,7 @@ nbv_add_test(harness_test SOURCES harness/cli_test.cc harness/reconstruction_tes
 add_dependencies(harness_test nbvsc)
 target_compile_definitions(harness_test PRIVATE NBVSC_BINARY="$<TARGET_FILE:nbvsc>")
 
-# Dependency rules of DESIGN.md, checked on every test run.
+# The layers' dependency rules (tests/lint_includes.sh), checked on every test run.
 add_test(NAME lint.include_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint_includes.sh
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_subdirectory(mapping)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Dependency rules (DESIGN.md section 2): core/ never includes sim/, experiments/ or MuJoCo; public
+# Dependency rules of the layers: core/ never includes sim/, experiments/ or MuJoCo; public
 # headers of core/ include only std, Eigen and the project's own headers. A module's internal
 # headers (core/<module>/internal/) may include third-party headers; only that module's .cc files
 # and its other internal headers include them, so that nothing else sees those libraries.
