@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
 """What an experiment run cost: per cell (scenario x planner), the trials' wall time (min /
 median / max) and peak memory (max), from the runner's status.csv, plus the totals and, from
-invocations.csv, the wall time of the runner invocations that ran them.
+invocations.csv, the wall time of the runner invocations that ran them; then, per cell, the
+median per view of each stage's wall time (the `_ms` columns of the trials' views.csv) and their
+share of the trials' wall time.
 
 usage: run-stats.py DIR   (the --out folder of `nbvsc run`)
 """
 import csv
+import json
 import os
 import statistics
 import sys
@@ -48,7 +51,54 @@ def main(args):
                               float(r["wall_time_s"]) / 60,
                               ", stopped by " + r["stopped_by"] if r["stopped_by"] else "")
                            for r in runs), total / 60))
+    print_stages(args[0], rows)
     return 0
+
+
+def print_stages(out_dir, rows):
+    per_cell = {}
+    for r in rows:
+        if r["status"] != "complete":
+            continue
+        trial_dir = os.path.join(out_dir, "trials", r["id"])
+        views_path = os.path.join(trial_dir, "views.csv")
+        if not os.path.exists(views_path):
+            continue
+        with open(views_path) as f:
+            views = list(csv.DictReader(f))
+        with open(os.path.join(trial_dir, "summary.json")) as f:
+            summary = json.load(f)
+        cell = per_cell.setdefault((r["scenario"], r["planner"]),
+                                   {"views": [], "columns": 0.0, "wall": 0.0, "after": 0.0})
+        cell["views"] += views
+        stage_columns = [k for k in views[0] if k.endswith("_ms") and k != "failed_motion_ms"]
+        cell["columns"] += sum(float(v[k] or 0) for v in views for k in stage_columns) / 1000
+        cell["after"] += summary["timing"].get("after_last_view_ms", 0.0) / 1000
+        cell["wall"] += summary["wall_time_s"]
+    if not per_cell:
+        return
+    stages = ["render_ms", "mapping_ms", "evaluation_ms", "obstacles_ms", "planning_ms",
+              "motion_planning_ms", "execution_ms"]
+    print()
+    print("Per view, medians over the cell's views (ms); the views.csv columns' share of the "
+          "trials' wall time (+ after_last_view_ms of summary.json):")
+    print()
+    print("| scenario | planner | views | " + " | ".join(s[:-3] for s in stages) +
+          " | views.csv share |")
+    print("|---|---|---|" + "---|" * len(stages) + "---|")
+    for (scenario, planner), cell in per_cell.items():
+        views = cell["views"]
+        medians = []
+        for stage in stages:
+            values = [float(v[stage]) for v in views if v.get(stage) not in (None, "")]
+            # Home views have no planning or motion: median over the views that had the stage.
+            if stage in ("planning_ms", "motion_planning_ms", "execution_ms"):
+                values = [x for x, v in zip(values, views) if v["branch"] != "home"]
+            medians.append("%.1f" % statistics.median(values) if values else "n/a")
+        share = 100 * cell["columns"] / cell["wall"] if cell["wall"] else 0
+        share_all = 100 * (cell["columns"] + cell["after"]) / cell["wall"] if cell["wall"] else 0
+        print("| %s | %s | %d | %s | %.1f %% (%.1f %%) |" % (scenario, planner, len(views),
+                                                          " | ".join(medians), share, share_all))
 
 
 if __name__ == "__main__":

@@ -5,6 +5,8 @@
 
 #include "core/common/check.h"
 #include "core/config/config_check.h"
+#include "core/geometry/voxel_set.h"
+#include "core/mapping/occupied_voxels.h"
 
 namespace nbv::planning {
 namespace {
@@ -68,18 +70,36 @@ std::vector<CellKey> ContourTargets(const OccupancyMap& map,
   const double r = map.resolution_m();
   const Eigen::Vector3d grow = Eigen::Vector3d::Constant(1.5 * r);
   const Eigen::AlignedBox3d grown(sampling_box_W.min() - grow, sampling_box_W.max() + grow);
+  // The occupied cells of the grown box, as a set: a neighbour in it is occupied (neither free
+  // nor unknown) without an octree lookup; most neighbours of a surface cell are surface cells.
+  const std::vector<CellKey> occupied_keys = map.CellKeys(CellState::kOccupied, grown);
+  std::vector<Eigen::Vector3i> occupied_cells;
+  occupied_cells.reserve(occupied_keys.size());
+  for (const CellKey& k : occupied_keys) occupied_cells.push_back(mapping::VoxelCellOf(k));
+  const VoxelSet occupied = VoxelSet::FromCells(r, occupied_cells);
+  const auto is_occupied = [&](const CellKey& k) {
+    return occupied.Contains(mapping::VoxelCellOf(k));
+  };
   OccupancyMap::Cursor cursor(map);
   std::vector<CellKey> free_neighbors;
-  for (const CellKey& occupied : map.CellKeys(CellState::kOccupied, grown)) {
-    if (!Interior(occupied)) continue;
-    for (const CellKey& n : OccupancyMap::Neighbors6(occupied)) {
-      if (Interior(n) && cursor.State(n) == CellState::kFree) free_neighbors.push_back(n);
+  for (const CellKey& key : occupied_keys) {
+    if (!Interior(key)) continue;
+    for (const CellKey& n : OccupancyMap::Neighbors6(key)) {
+      if (Interior(n) && !is_occupied(n) && cursor.State(n) == CellState::kFree) {
+        free_neighbors.push_back(n);
+      }
     }
   }
   std::vector<CellKey> targets;
   for (const CellKey& n : SortedUnique(std::move(free_neighbors))) {
     if (!sampling_box_W.contains(map.CenterOf(n))) continue;
-    if (HasNeighborInState(cursor, n, CellState::kUnknown)) targets.push_back(n);
+    // Its neighbours lie in the grown box, so the set knows every occupied one.
+    for (const CellKey& m : OccupancyMap::Neighbors6(n)) {
+      if (!is_occupied(m) && cursor.State(m) == CellState::kUnknown) {
+        targets.push_back(n);
+        break;
+      }
+    }
   }
   return targets;
 }
