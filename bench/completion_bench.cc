@@ -1,8 +1,9 @@
-// Cost of the shape-completion steps of SPEC section 4 on synthetic fruit surface clouds shaped
-// like the TSDF clouds of a trial: superellipsoids of pepper size (semi-axes 3-4.5 cm), the
-// surface sampled at ~0.08 points per mm^2 (a 4 mm TSDF's zero crossings) on the 60 % of it that
-// faces a camera, with 1 mm noise. One fruit is ~1500 points, fourteen fruits ~20 000: the
-// numbers of the scenario-1 ring (`nbvsc reconstruct` reports the per-view totals).
+// Cost of the shape-completion steps (clustering, normals, fit, tracker) on synthetic fruit
+// surface clouds shaped like the TSDF clouds of a trial: superellipsoids of pepper size
+// (semi-axes 3-4.5 cm), the surface sampled at ~0.08 points per mm^2 (a 4 mm TSDF's zero
+// crossings) on the 60 % of it that faces a camera, with 1 mm noise. One fruit is ~1500 points,
+// fourteen fruits ~20 000: the numbers of the scenario-1 ring (`nbvsc reconstruct` reports the
+// per-view totals).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -74,8 +75,8 @@ nbv::PointCloud FourteenFruitsCloud(std::vector<Superellipsoid>* truth) {
   return cloud;
 }
 
-// The default clustering (state.range(0) = 1: outward normals within 45 degrees) or SPEC 4.1's
-// plain rule (0).
+// The default clustering (state.range(0) = 1: outward normals within 45 degrees) or the paper's
+// plain Euclidean rule (0).
 void BM_EuclideanClusters(benchmark::State& state) {
   std::vector<Superellipsoid> truth;
   const nbv::PointCloud cloud = FourteenFruitsCloud(&truth);

@@ -1,8 +1,8 @@
-// Cost of the ray gains of SPEC section 5 (MultiRayUnknownGain, RoiVicinityGain) against a
-// synthetic map like the ones trials build: four plants at the positions of scenario 1 (stem,
-// leaves, fruits on two of them, fruit points flagged for the ROI layer) and the floor, 1 cm
-// cells, inserted from four camera positions around the plants. The viewpoints are aimed like the
-// samplers aim them: 0.3-0.5 m from an occupied cell of a plant, looking at it.
+// Cost of the planners' ray gains (MultiRayUnknownGain, RoiVicinityGain) against a synthetic map
+// like the ones trials build: four plants at the positions of scenario 1 (stem, leaves, fruits on
+// two of them, fruit points flagged for the ROI layer) and the floor, 1 cm cells, inserted from
+// four camera positions around the plants. The viewpoints are aimed like the samplers aim them:
+// 0.3-0.5 m from an occupied cell of a plant, looking at it.
 #include <benchmark/benchmark.h>
 
 #include <cmath>

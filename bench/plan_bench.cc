@@ -1,7 +1,7 @@
-// View-to-view motion planning in scenario 2 (SPEC section 6), single-threaded: the gantry arm
-// moves between camera views around the four plants, whose surfaces it has perceived into the
-// occupancy map from those views. Reports the median and maximum planning time over the queries
-// (target: median <= 50 ms) and the time of one reachability query (IK with validity).
+// View-to-view motion planning in scenario 2, single-threaded: the gantry arm moves between camera
+// views around the four plants, whose surfaces it has perceived into the occupancy map from those
+// views. Reports the median and maximum planning time over the queries (target: median <= 50 ms)
+// and the time of one reachability query (IK with validity).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

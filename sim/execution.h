@@ -23,8 +23,8 @@ struct ExecutionConfig {
   }
 };
 
-// What moving the robot along a trajectory did to the plants (SPEC section 6: a safety metric;
-// the trial continues whatever it says).
+// What moving the robot along a trajectory did to the plants (a safety metric; the trial continues
+// whatever it says).
 struct ExecutionResult {
   // Contact events: a plant part (one stem capsule, leaf, or fruit) that the robot touches at a
   // sample and did not touch at the previous one. A contact that persists over consecutive

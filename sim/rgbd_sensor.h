@@ -20,7 +20,7 @@ struct RgbdFrame {
 };
 
 // The scenario's RGB-D camera: renders colour and depth, the projector depth when shadowing is on,
-// and applies the noise models of the scenario (SPEC section 2).
+// and applies the noise models of the scenario.
 class RgbdSensor {
  public:
   // Both must outlive the sensor.

@@ -25,10 +25,10 @@ struct RobotCollisionConfig {
   }
 };
 
-// The "static world" checker of SPEC section 6: true when the robot's collision geometry at q
-// touches the floor, the walls, the fixed or mechanically guided parts of the mount (pole, gantry
-// frame, carriage, trolley, extension), or itself. Plants are never considered: the robot does
-// not know them.
+// The "static world" checker (core/motion/validity.h): true when the robot's collision geometry at
+// q touches the floor, the walls, the fixed or mechanically guided parts of the mount (pole, gantry
+// frame, carriage, trolley, extension), or itself. Plants are never considered: the robot does not
+// know them.
 //
 // Pairs checked (fixed at construction), each with at least one geom on a moving arm link:
 //  - moving arm geoms x room geoms (floor, walls);

@@ -33,7 +33,7 @@ struct ArmConfig {
   }
 };
 
-// The wrist RGB-D camera (SPEC section 2).
+// The wrist RGB-D camera.
 struct CameraConfig {
   int width = 640;
   int height = 480;

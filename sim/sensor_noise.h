@@ -7,7 +7,7 @@
 
 namespace nbv::sim {
 
-// z <- z + z * N(0, relative_sigma) + N(0, absolute_sigma_m) on valid pixels (SPEC section 2).
+// z <- z + z * N(0, relative_sigma) + N(0, absolute_sigma_m) on valid pixels.
 struct GaussianNoiseConfig {
   bool enabled = true;
   double relative_sigma = 0.003;
@@ -22,7 +22,7 @@ struct GaussianNoiseConfig {
 };
 
 // Each invalid (zero) pixel becomes a uniform random depth in [0, max_depth_m) with probability
-// `probability` (SPEC's "[0, 10 m]": the upper end has probability zero either way).
+// `probability` (a closed [0, 10 m] would be the same: the upper end has probability zero).
 struct SaltPepperNoiseConfig {
   bool enabled = true;
   double probability = 0.003;

@@ -8,7 +8,7 @@
 
 namespace nbv::completion {
 
-// Euclidean clustering of the TSDF surface cloud (SPEC section 4.1; the baseline uses PCL's
+// Euclidean clustering of the TSDF surface cloud (as in the paper; the baseline uses PCL's
 // EuclideanClusterExtraction with the same three numbers, min 100 there).
 struct ClusteringConfig {
   // Two points belong to one cluster when a chain of points links them with every step shorter
@@ -20,11 +20,11 @@ struct ClusteringConfig {
   // Above 0, a link also needs the two points' outward surface normals within this angle: two
   // fruits that hang closer than tolerance_m face each other across the gap with opposite normals,
   // so their surfaces stay apart, while neighbours on one fruit (a few mm apart on a >= 2 cm
-  // radius) differ by far less. 0 is plain Euclidean clustering, the letter of SPEC section 4.1
-  // and the paper. The default, 45 degrees, departs from it: with plain clustering the scenario-1
-  // ring's two pairs of fruits that hang 7.5 mm apart (capsicum_6's fruits 1 and 3) become one
-  // cluster each, fitted as one shape over two fruits, which misses the issue-3 Chamfer target
-  // (5.54 mm against 4) and costs trial means; the paper itself rejects instance maps that
+  // radius) differ by far less. 0 is plain Euclidean clustering, as the paper describes it.
+  // The default, 45 degrees, departs from it: with plain clustering the scenario-1 ring's two pairs
+  // of fruits that hang 7.5 mm apart (capsicum_6's fruits 1 and 3) become one cluster each, fitted
+  // as one shape over two fruits, which misses the issue-3 Chamfer target (5.54 mm against 4) and
+  // costs trial means; the paper itself rejects instance maps that
   // "merged multiple closely positioned fruits". On the ring
   // every angle from 0.35 to 1.40 rad (20-80 degrees) separates both pairs and splits no fruit;
   // 0.17 rad splits fruits, 1.57 rad merges one pair again through the side walls next to the gap.

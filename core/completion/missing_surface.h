@@ -9,8 +9,8 @@
 
 namespace nbv::completion {
 
-// Missing-surface estimation of one fitted fruit (SPEC section 4.5; baseline
-// estimateMissingSurfaces with N = 500 and tau = 0.015 m as in the NBV-SC service node).
+// Missing-surface estimation of one fitted fruit (baseline estimateMissingSurfaces with N = 500 and
+// tau = 0.015 m as in the NBV-SC service node).
 struct MissingSurfaceConfig {
   // Fibonacci samples projected onto the fitted surface.
   int num_samples = 500;

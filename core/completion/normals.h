@@ -7,12 +7,12 @@
 
 namespace nbv::completion {
 
-// Surface normals of one cluster by local PCA (SPEC section 4.2; the baseline's PCL
-// NormalEstimation with radius 0.015 m): for each point, the eigenvector of the smallest
-// eigenvalue of the covariance of all points within radius_m of it (the point itself included,
-// distance < radius_m strictly). Returns one unit normal per point, or the zero vector where the
-// normal is undefined: a non-finite point, fewer than 3 points in the ball, or a ball whose points
-// are (nearly) collinear or coincident. EstimateCenter ignores zero normals.
+// Surface normals of one cluster by local PCA (as in the baseline: PCL's NormalEstimation with
+// radius 0.015 m): for each point, the eigenvector of the smallest eigenvalue of the covariance of
+// all points within radius_m of it (the point itself included, distance < radius_m strictly).
+// Returns one unit normal per point, or the zero vector where the normal is undefined: a non-finite
+// point, fewer than 3 points in the ball, or a ball whose points are (nearly) collinear or
+// coincident. EstimateCenter ignores zero normals.
 //
 // Orientation (a sign only; EstimateCenter does not care, but consumers may):
 // - without a viewpoint, away from the centroid of all finite points. The TSDF surface cloud

@@ -14,8 +14,8 @@
 
 namespace nbv::completion {
 
-// The whole shape-completion step of SPEC section 4: clustering, normals and centre, fit, active
-// and inactive sets, missing surfaces.
+// The whole shape-completion step: clustering, normals and centre, fit, active and inactive sets,
+// missing surfaces.
 struct ShapeCompletionConfig {
   ClusteringConfig clustering;
   // Neighbourhood radius of the normals (EstimateNormals).
@@ -44,8 +44,8 @@ struct ShapeCompletionConfig {
   // and moves on. Well-posed fits barely move (< 0.2 % in volume), ill-posed ones (merged
   // clusters) creep from view to view: in scenario 1's RVP+VPD trial, whose views do not depend
   // on fits, keeping fits turned one merged fit's 744 ml into 1094 ml and the trial's mean volume
-  // accuracy from 69.1 % into 59.4 %. So the default, false, refits every due shape as SPEC 4.4
-  // says; true is for speed studies.
+  // accuracy from 69.1 % into 59.4 %. So the default, false, refits every due shape, as the
+  // paper does; true is for speed studies.
   bool reuse_unchanged_fits = false;
 
   template <typename Archive>
@@ -99,9 +99,9 @@ struct TrackedShape {
   MissingSurface missing;
 };
 
-// Keeps the fruit hypotheses of one trial across views (SPEC section 4.3-4.5). Deterministic:
-// the same sequence of inputs gives the same shapes, ids and fits; time is the simulated plan
-// length passed in, never the clock. Single-threaded.
+// Keeps the fruit hypotheses of one trial across views: association, active and inactive sets,
+// fits, missing surfaces. Deterministic: the same sequence of inputs gives the same shapes, ids and
+// fits; time is the simulated plan length passed in, never the clock. Single-threaded.
 class ShapeTracker {
  public:
   // Requires a valid config (what loading through Serialize guarantees).

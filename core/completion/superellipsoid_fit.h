@@ -13,7 +13,7 @@ namespace nbv::completion {
 // The linear solver of each Levenberg-Marquardt step (see FitConfig::linear_solver).
 enum class LinearSolver { kDenseNormalCholesky, kDenseQr };
 
-// Superellipsoid fit of one fruit cluster (SPEC section 4.4; baseline: Marangoz et al. 2022).
+// Superellipsoid fit of one fruit cluster (baseline: Marangoz et al. 2022).
 struct FitConfig {
   int max_iterations = 100;
   // Weights of the centre and shape priors (baseline values; see FitSuperellipsoid).
@@ -105,8 +105,8 @@ FitResult FitSuperellipsoid(const std::vector<Eigen::Vector3d>& points_W,
                             const Eigen::Vector3d& center_estimate_W, const FitConfig& config,
                             const Superellipsoid* warm_start = nullptr);
 
-// Centre of a cluster as the regularised least-squares intersection of its normal lines (SPEC
-// section 4.2, baseline estimateClusterCenter): the x minimising
+// Centre of a cluster as the regularised least-squares intersection of its normal lines (baseline
+// estimateClusterCenter): the x minimising
 //   sum_i ||(I - n_i n_i^T)(x - p_i)||^2 + lambda * ||x - mean||^2,
 // i.e. (sum_i P_i + lambda I) x = sum_i P_i p_i + lambda * mean with P_i = I - n_i n_i^T. As in the
 // baseline, lambda is not scaled by the number of points, so with well-spread normals

@@ -8,7 +8,8 @@
 
 namespace nbv {
 
-// A superellipsoid (Jaklic, Leonardis, Solina; SPEC section 4, reference/models.md section 3.3).
+// A superellipsoid (Jaklic, Leonardis, Solina, "Segmentation and Recovery of Superquadrics",
+// 2000), the fruit shape model of the paper and the baseline.
 // In its local frame S the inside-outside function is
 //   F(x, y, z) = (|x/a|^(2/e2) + |y/b|^(2/e2))^(e2/e1) + |z/c|^(2/e1),
 // F < 1 inside, F = 1 on the surface, F > 1 outside. e1 is the north-south (z) exponent, e2 the

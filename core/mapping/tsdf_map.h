@@ -15,15 +15,15 @@
 
 namespace nbv::mapping {
 
-// The fruit TSDF of SPEC section 3 (Voxblox-like): 4 mm voxels in hashed blocks of 64^3 voxels,
-// projective signed distances truncated at ~3.5 voxels, weighted running average.
+// The fruit TSDF (Voxblox-like): 4 mm voxels in hashed blocks of 64^3 voxels, projective signed
+// distances truncated at ~3.5 voxels, weighted running average.
 struct TsdfConfig {
   double voxel_size_m = 0.004;
   // Voxels per block side. A block is allocated whole on first touch and reserves
   // block_size_voxels^3 * sizeof(TsdfVoxel) bytes: 64^3 * 8 B = 2 MiB, 25.6 cm per side at 4 mm
   // (see TsdfMap for what is actually resident).
   int block_size_voxels = 64;
-  // Half-width of the band updated around each point, in voxels (SPEC: 3-4).
+  // Half-width of the band updated around each point, in voxels; typically 3 to 4.
   double truncation_voxels = 3.5;
   // A voxel's weight saturates here, so the map can still follow change after many views.
   double max_weight = 1000.0;

@@ -9,8 +9,8 @@ namespace nbv::metrics {
 
 // Chamfer distances between a reconstructed surface sample and a ground-truth surface sample.
 //
-// Variant (reference/models.md section 5): NON-SQUARED Euclidean nearest-neighbour distances,
-// averaged per direction ("one-sided" or directed Chamfer):
+// Variant: NON-SQUARED Euclidean nearest-neighbour distances, averaged per direction ("one-sided"
+// or directed Chamfer):
 //   reconstruction_to_truth = (1/|P|) sum_{p in P} min_{q in Q} |p - q|   (accuracy, table default)
 //   truth_to_reconstruction = (1/|Q|) sum_{q in Q} min_{p in P} |q - p|   (completeness)
 //   mean                    = (reconstruction_to_truth + truth_to_reconstruction) / 2  ("CD-l1")

@@ -4,7 +4,7 @@
 
 namespace nbv::metrics {
 
-// Mean and standard error of the mean (SPEC section 8 tables: "mean ± SE, n stated").
+// Mean and standard error of the mean, for result tables that give "mean ± SE" with n stated.
 struct MeanSe {
   double mean = 0.0;
   // Sample standard deviation (divisor n - 1) over sqrt(n). With n = 1 the spread is unknown and

@@ -19,10 +19,10 @@ struct MapCollisionConfig {
   // extents), a cylinder in radius and at both caps, a sphere in radius.
   double padding_m = 0.0;
   // Occupied cells with fewer occupied cells than this among their 26 neighbours are ignored (0:
-  // every occupied cell counts). Salt-and-pepper depth (SPEC section 2) leaves single occupied
-  // cells floating in free space, densest just in front of each past camera pose; with all of
-  // them as obstacles, 25 of 29 view-to-view queries in scenario 2 found no path within 1 s.
-  // Surfaces of plants, floor and walls are connected and keep their cells.
+  // every occupied cell counts). Salt-and-pepper depth noise leaves single occupied cells floating
+  // in free space, densest just in front of each past camera pose; with all of them as obstacles,
+  // 25 of 29 view-to-view queries in scenario 2 found no path within 1 s. Surfaces of plants, floor
+  // and walls are connected and keep their cells.
   int min_occupied_neighbors = 1;
 
   template <typename Archive>
@@ -32,9 +32,9 @@ struct MapCollisionConfig {
   }
 };
 
-// Collision of the robot with a snapshot of the perceived occupied cells (SPEC section 6 (b);
-// mapping::OccupiedVoxels makes the snapshot). Only occupied cells count: free and never observed
-// space are free.
+// Collision of the robot with a snapshot of the perceived occupied cells (the "occupancy map"
+// checker of validity.h; mapping::OccupiedVoxels makes the snapshot). Only occupied cells count:
+// free and never observed space are free.
 //
 // Which shapes: the collision primitives of every link that moves with some dof (a joint with a
 // dof on its path from the root). Links rigidly fixed to the world (the pole, the arm base on the

@@ -11,10 +11,10 @@
 
 namespace nbv::motion {
 
-// Joint-space path planning (SPEC section 6): OMPL RRTConnect, then shortcutting.
+// Joint-space path planning: OMPL RRTConnect, then shortcutting.
 struct PathPlannerConfig {
-  // Wall-clock limit of the RRTConnect search (SPEC: 1 s per query). Shortcutting is bounded by
-  // attempts, not by time.
+  // Wall-clock limit of the RRTConnect search (1 s per query by default). Shortcutting is bounded
+  // by attempts, not by time.
   double time_limit_s = 1.0;
   // The search also ends after this many validity checks (0: no such bound). This bound, not the
   // clock, is what normally ends a search that finds nothing, so that a trial gives the same

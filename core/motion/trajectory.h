@@ -16,9 +16,9 @@ struct MotionLimits {
   Eigen::VectorXd acceleration;
 };
 
-// Acceleration limits by joint type (SPEC section 6). Velocity limits come from the URDF.
+// Acceleration limits by joint type. Velocity limits come from the URDF.
 struct TrajectoryConfig {
-  // SPEC: arm joints π rad/s² (the ROS2 UR description's placeholder, see reference/models.md).
+  // Arm joints π rad/s² (the ROS 2 UR description's placeholder value).
   double arm_acceleration_rad_s2 = M_PI;
   // The baseline declares none for its gantry; 1.0 is MoveIt's fallback default.
   double prismatic_acceleration_m_s2 = 1.0;
@@ -37,9 +37,9 @@ struct TrajectoryConfig {
 // config (NBV_CHECK).
 MotionLimits LimitsFor(const RobotModel& robot, const TrajectoryConfig& config);
 
-// A time-parameterised joint path (SPEC section 6): every joint starts and ends at rest, all
-// joints are synchronised, no joint exceeds its velocity or acceleration limit. Its duration is
-// what a trial's plan length accumulates.
+// A time-parameterised joint path: every joint starts and ends at rest, all joints are
+// synchronised, no joint exceeds its velocity or acceleration limit. Its duration is what a trial's
+// plan length accumulates.
 //
 // The robot follows the straight joint-space segments between waypoints exactly (the segments a
 // planner validated), so it must stop where the path turns: each maximal run of segments with

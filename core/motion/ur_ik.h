@@ -45,14 +45,15 @@ struct UrIkTolerances {
   double elbow_singular_cos = 1e-12;
 };
 
-// Hawkins' closed-form inverse kinematics of a UR arm in standard DH frames (the restatement in
-// reference/models.md section 1.5): every joint solution q with UrForwardKinematics(dh, q) ==
-// T06, at most 8 (shoulder left/right x wrist up/down x elbow up/down), each angle wrapped to
-// (-pi, pi]. T06 is tool0 in DH frame 0. Singularities: a wrist centre within d4 of the
-// shoulder axis has no solution (r < d4); at the wrist singularity q6 = q6_hint (e.g. the
-// current q6) and the two wrist branches merge; at the elbow singularity the two elbow branches
-// merge. A non-finite T06 has no solution. `dh` must have the UR structure (a1 = a4 = a5 = a6 =
-// 0, d2 = d3 = 0, alpha = (pi/2, 0, 0, pi/2, -pi/2, 0)). No allocation; about 1.5 us per call.
+// Hawkins' closed-form inverse kinematics of a UR arm in standard DH frames (K. P. Hawkins,
+// "Analytic Inverse Kinematics for the Universal Robots UR-5/UR-10 Arms", 2013): every joint
+// solution q with UrForwardKinematics(dh, q) == T06, at most 8 (shoulder left/right x wrist
+// up/down x elbow up/down), each angle wrapped to (-pi, pi]. T06 is tool0 in DH frame 0.
+// Singularities: a wrist centre within d4 of the shoulder axis has no solution (r < d4); at the
+// wrist singularity q6 = q6_hint (e.g. the current q6) and the two wrist branches merge; at the
+// elbow singularity the two elbow branches merge. A non-finite T06 has no solution. `dh` must have
+// the UR structure (a1 = a4 = a5 = a6 = 0, d2 = d3 = 0, alpha = (pi/2, 0, 0, pi/2, -pi/2, 0)).
+// No allocation; about 1.5 us per call.
 UrIkSolutions SolveUrIk(const DhParameters& dh, const Pose& T06, double q6_hint = 0.0,
                         const UrIkTolerances& tolerances = {});
 

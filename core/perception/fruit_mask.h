@@ -5,9 +5,9 @@
 
 namespace nbv::perception {
 
-// HSV thresholds for red sweet peppers (SPEC section 2). Hue in degrees, wrapping at 0: a pixel is
-// fruit when hue is in [hue_min_deg, hue_max_deg] (hue_min_deg may be negative, i.e. magenta-red),
-// saturation >= saturation_min and value >= value_min (both in [0, 1]).
+// HSV thresholds for red sweet peppers. Hue in degrees, wrapping at 0: a pixel is fruit when hue is
+// in [hue_min_deg, hue_max_deg] (hue_min_deg may be negative, i.e. magenta-red), saturation >=
+// saturation_min and value >= value_min (both in [0, 1]).
 struct FruitMaskConfig {
   double hue_min_deg = -20.0;
   double hue_max_deg = 35.0;

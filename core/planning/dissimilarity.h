@@ -7,7 +7,8 @@
 
 namespace nbv::planning {
 
-// Viewpoint dissimilarity (SPEC section 5). All three thresholds are swept, so all are config.
+// Viewpoint dissimilarity (VpD; NBV-SC and RVP+VPD use it). All three thresholds are swept, so
+// all are config.
 struct VpdConfig {
   double theta_thresh_rad = 0.5235987755982988;  // pi / 6
   double dist_thresh_m = 0.1;

@@ -35,7 +35,7 @@ struct RayBundleConfig {
 // 2 tan(40 deg) / 8 on both axes); a 1 x 1 bundle is the optical axis.
 std::vector<Eigen::Vector3d> RayBundleDirections_C(const RayBundleConfig& config);
 
-// IG_exp (SPEC section 5): the mean over the bundle's rays of n_unknown / n_all. Ray r runs from
+// IG_exp: the mean over the bundle's rays of n_unknown / n_all. Ray r runs from
 // viewpoint.origin_W to origin_W + max_range_m * R_W_C * d_r (d_r of RayBundleDirections_C, R_W_C
 // the rotation of viewpoint.T_W_C; its translation is not used). Its cells are OccupancyMap::
 // RayKeys(origin, end) (the origin's cell included, the end's cell excluded), walked in order

@@ -7,7 +7,7 @@
 
 namespace nbv::planning {
 
-// The three planners of SPEC section 5, chosen by `type`.
+// The three planners (NBV-SC and the baselines RVP and RVP+VPD), chosen by `type`.
 enum class PlannerType {
   kNbvsc,   // "nbvsc": missing-surface targets, else exploration contours; VpD on both
   kRvp,     // "rvp": ROI contours and exploration contours every iteration, no VpD
@@ -57,7 +57,7 @@ struct RvpSettings {
 //   vpd            nbvsc, rvp_vpd   VpD thresholds (VpdConfig); ignored by rvp
 //   nbvsc          nbvsc    NbvscSettings; ignored by the others
 //   rvp            rvp, rvp_vpd     RvpSettings; ignored by nbvsc
-// Every key keeps the SPEC default when absent.
+// Every key keeps its default (the initialisers below) when absent.
 struct PlannerConfig {
   PlannerType type = PlannerType::kNbvsc;
   double alpha = 0.2;

@@ -13,11 +13,11 @@
 
 namespace nbv::planning {
 
-// The viewpoint samplers of SPEC section 5: exploration contours and ROI contours (RVP's samplers
-// 7 and 3) and NBV-SC's missing-surface targets. Each sampler finds its candidate targets in the
-// map, draws viewpoints from them with the Rng (the same map, inputs and Rng state give the same
-// samples) and drops the samples its own rule rejects (workspace, occupied origin). The
-// reachability and VpD filters and the gains are the planner's (planners.h).
+// The viewpoint samplers: exploration contours and ROI contours (RVP's samplers 7 and 3) and
+// NBV-SC's missing-surface targets. Each sampler finds its candidate targets in the map, draws
+// viewpoints from them with the Rng (the same map, inputs and Rng state give the same samples) and
+// drops the samples its own rule rejects (workspace, occupied origin). The reachability and VpD
+// filters and the gains are the planner's (planners.h).
 //
 // Every returned Viewpoint has origin_W, a unit direction_W, target_W and T_W_C = OrientedPose(
 // origin_W, direction_W, R_W_current); gain, vpd and utility keep their defaults.
@@ -88,7 +88,7 @@ SampleSet SampleRoiContours(const mapping::OccupancyMap& map,
                             const Eigen::Matrix3d& R_W_current, const SamplerConfig& config,
                             Rng& rng);
 
-// --- NBV-SC missing-surface targets (SPEC section 5, NBV-SC steps 1-2) ---
+// --- NBV-SC missing-surface targets and the viewpoints aimed at them ---
 
 // The targets of one shape.
 struct MissingSurfaceTargets {

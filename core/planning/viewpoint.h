@@ -9,8 +9,8 @@
 
 namespace nbv::planning {
 
-// A candidate camera view (SPEC section 5): origin p_vp and unit view direction dir_vp; T_W_C is
-// the optical frame (z = direction) with the roll kept close to the current camera's.
+// A candidate camera view: origin p_vp and unit view direction dir_vp; T_W_C is the optical frame
+// (z = direction) with the roll kept close to the current camera's.
 struct Viewpoint {
   Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d direction_W = Eigen::Vector3d::UnitZ();  // unit

@@ -20,7 +20,7 @@
 
 namespace nbv::harness {
 
-// Everything about moving the arm (SPEC section 6), one field list.
+// Everything about moving the arm, one field list.
 struct MotionConfig {
   motion::ReachabilityConfig reachability;
   motion::PathPlannerConfig planner;

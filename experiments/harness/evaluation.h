@@ -15,7 +15,7 @@ namespace nbv::harness {
 
 struct FruitRecord;  // records.h
 
-// Ground truth of one fruit as the evaluator uses it (SPEC section 8).
+// Ground truth of one fruit as the evaluator uses it.
 struct FruitTruth {
   int id = 0;
   Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
@@ -63,7 +63,7 @@ struct Evaluation {
 Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Detection>& detections,
                     double max_match_distance_m = 0.10);
 
-// The rows of fruits.csv (SPEC section 7): one per ground-truth fruit, final state.
+// The rows of fruits.csv (docs/outputs.md): one per ground-truth fruit, final state.
 // `shape_ids[i]` is the tracker id of detection i.
 std::vector<FruitRecord> FruitRecords(const Evaluation& evaluation,
                                       const std::vector<FruitTruth>& truth, const sim::World& world,

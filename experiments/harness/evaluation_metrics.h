@@ -6,10 +6,10 @@
 
 namespace nbv::harness {
 
-// The evaluation of a reconstruction over the detected fruits (SPEC section 8). A mean over
-// nothing (no fruit detected, or no detected fruit with a Chamfer pair) is absent: no data is not
-// a perfect score. It is a block of columns of views.csv (the
-// record's Serialize visits it in place, so the row stays flat) and summary.json's "metrics".
+// The evaluation of a reconstruction over the detected fruits. A mean over nothing (no fruit
+// detected, or no detected fruit with a Chamfer pair) is absent: no data is not a perfect score. It
+// is a block of columns of views.csv (the record's Serialize visits it in place, so the row stays
+// flat) and summary.json's "metrics".
 struct EvaluationMetrics {
   int detected = 0;                            // ground-truth fruits matched by a fitted shape
   int fruits = 0;                              // all ground-truth fruits

@@ -6,7 +6,7 @@
 
 namespace nbv::harness {
 
-// Where a result came from (SPEC section 7, summary.json): the source revision, the build, the
+// Where a result came from (summary.json, docs/outputs.md): the source revision, the build, the
 // libraries linked in and the machine that ran it.
 struct Provenance {
   std::string git_revision;  // 40 hex digits of HEAD at configure time, or "unknown"

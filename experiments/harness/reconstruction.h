@@ -12,8 +12,9 @@
 
 namespace nbv::harness {
 
-// Mapping and shape completion settings (SPEC sections 3 and 4): SPEC defaults, except the
-// clustering's normal rule (completion::ClusteringConfig::max_normal_angle_rad; 0 is SPEC 4.1).
+// Mapping and shape completion settings. Among the defaults, the clustering's normal rule
+// departs from the paper on purpose (completion::ClusteringConfig::max_normal_angle_rad; 0 is
+// the paper's plain Euclidean clustering).
 struct ReconstructionConfig {
   mapping::TsdfConfig tsdf;
   mapping::OccupancyConfig occupancy;
@@ -39,7 +40,7 @@ struct ViewTiming {
 };
 
 // What a trial knows about the world: the fruit TSDF, the occupancy map and the tracked shapes.
-// Each executed view goes through AddView, in the SPEC's order: fruit points into the TSDF, the
+// Each executed view goes through AddView, in this order: fruit points into the TSDF, the
 // whole cloud into the occupancy map, then shape completion on the TSDF surface.
 class Reconstruction {
  public:

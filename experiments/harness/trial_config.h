@@ -8,13 +8,13 @@
 
 namespace nbv::harness {
 
-// Everything one trial runs with (SPEC section 7), one field list: what summary.json records as
-// the resolved config besides the scenario.
+// Everything one trial runs with, one field list: what summary.json records as the resolved config
+// besides the scenario.
 struct TrialConfig {
   double budget_s = 120.0;            // plan length: the sum of executed trajectory durations
   int max_consecutive_failures = 10;  // iterations in a row in which no viewpoint executes
-  // Candidates tried best-first with the motion planner per iteration; 0 = all (SPEC: until one
-  // executes).
+  // Candidates tried best-first with the motion planner per iteration; 0 = all, i.e. until one
+  // executes (the default).
   int max_motion_attempts = 0;
   bool write_ply = true;  // tsdf_surface.ply and superellipsoids.ply at the end
   planning::PlannerConfig planner;

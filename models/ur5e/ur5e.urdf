@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- UR5e with its wrist RGB-D camera: the single robot description of nbvsc (SPEC section 1).
+<!-- UR5e with its wrist RGB-D camera: the single robot description of nbvsc.
      Joint origins are the published standard DH parameters (d1 0.1625, a2 -0.425, a3 -0.3922,
      d4 0.1333, d5 0.0997, d6 0.0996; alpha pi/2, 0, 0, pi/2, -pi/2, 0) written as
      origin_i = Tx(a_(i-1)) Rx(alpha_(i-1)) Tz(d_i), every joint about its local z, so that each link

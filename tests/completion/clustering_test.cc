@@ -48,7 +48,7 @@ std::vector<Eigen::Vector3d> Chain(const Eigen::Vector3d& start, int n) {
   return points;
 }
 
-// The letter of SPEC section 4.1: plain Euclidean clustering, the normal rule off.
+// The paper's plain Euclidean clustering: the normal rule off.
 ClusteringConfig Plain() {
   ClusteringConfig config;
   config.max_normal_angle_rad = 0.0;
@@ -214,7 +214,7 @@ TEST(ClusteringConfigTest, LoadsFromYamlAndRejectsMinAboveMax) {
 
 TEST(ClusteringConfigTest, NormalAngleIsFortyFiveDegreesByDefaultAndLimitedToPi) {
   EXPECT_DOUBLE_EQ(ClusteringConfig{}.max_normal_angle_rad, M_PI / 4)
-      << "the default departs from SPEC 4.1's plain rule (0), see clustering.h";
+      << "the default departs from the paper's plain rule (0), see clustering.h";
   EXPECT_EQ(config::LoadYamlString<ClusteringConfig>("max_normal_angle_rad: 0\n", "c.yaml")
                 .max_normal_angle_rad,
             0.0)

@@ -161,7 +161,7 @@ TEST(ShapeTrackerTest, NewClusterGetsAFreshIdAndVanishedIdsAreNotReused) {
 
 TEST(ShapeTrackerTest, ASplitClusterHandsItsIdToOnePartOnly) {
   // Two 3 cm spheres, closest points 8 mm apart (one cluster), then 12 mm apart (two clusters),
-  // with SPEC 4.1's plain clustering (the default's normal rule would keep them apart at 8 mm).
+  // with the paper's plain clustering (the default's normal rule would keep them apart at 8 mm).
   // Both parts lie within the widened gate of the merged cluster, but association is one-to-one.
   const auto spheres = [](double gap_m) {
     PointCloud cloud;
@@ -374,9 +374,9 @@ TEST(ShapeTrackerTest, UnchangedClustersKeepTheirConvergedFits) {
 }
 
 TEST(ShapeTrackerTest, RefittingAnUnchangedClusterReturnsItsConvergedFit) {
-  // The default: unchanged clusters are refit too (SPEC 4.4), and for well-posed fits the refit
-  // from the converged fit (the warm start) lands on it again, to well below anything a metric
-  // resolves, which is what makes reuse_unchanged_fits a fair speed option for such fits.
+  // The default: unchanged clusters are refit too (as in the paper), and for well-posed fits the
+  // refit from the converged fit (the warm start) lands on it again, to well below anything a
+  // metric resolves, which is what makes reuse_unchanged_fits a fair speed option for such fits.
   Rng rng(24);
   PointCloud cloud;
   for (int k = 0; k < 3; ++k) Append(SeenSurface(Fruit(GridCenter(k)), 300, rng), &cloud);
@@ -501,7 +501,7 @@ TEST(ShapeTrackerTest, NaNPointsAreIgnored) {
 
 TEST(ShapeTrackerTest, DefaultClusteringKeepsFruitsCloserThanTheToleranceApart) {
   // Two 3 cm spheres whose closest points are 6 mm apart, seen whole with outward normals: the
-  // default clustering (normals within 45 degrees) gives two shapes, SPEC 4.1's plain rule one.
+  // default clustering (normals within 45 degrees) gives two shapes, the paper's plain rule one.
   PointCloud cloud;
   for (const double side : {-1.0, 1.0}) {
     Superellipsoid s;

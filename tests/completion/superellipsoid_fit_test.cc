@@ -152,7 +152,7 @@ Eigen::Vector3d SurfaceNormal(const Superellipsoid& s, const Eigen::Vector3d& p_
 }
 
 TEST(SuperellipsoidFitTest, PartialViewWithTheEstimatedCentre) {
-  // The pipeline of SPEC 4.2 and 4.4: centre from the normal lines (noisy normals), then the fit.
+  // The completion pipeline: centre from the normal lines (noisy normals), then the fit.
   const Superellipsoid truth = Truth();
   const Eigen::Vector3d view = ViewDirection();
   Rng rng(14);

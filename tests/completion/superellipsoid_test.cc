@@ -61,7 +61,8 @@ TEST(SuperellipsoidTest, VolumeAgreesWithMonteCarlo) {
 }
 
 TEST(SuperellipsoidTest, PepperExampleVolumes) {
-  // reference/models.md section 3.3: 467 ml for the superellipsoid, 302 ml for the ellipsoid.
+  // Worked values of the closed-form volume: 467 ml for the superellipsoid, 302 ml for the
+  // ellipsoid (4/3 pi abc), 280 ml for the smaller one.
   EXPECT_NEAR(MakeShape(0.04, 0.04, 0.045, 0.5, 0.5).Volume(), 4.67e-4, 0.005e-4);
   EXPECT_NEAR(MakeShape(0.04, 0.04, 0.045, 1.0, 1.0).Volume(), 3.02e-4, 0.005e-4);
   EXPECT_NEAR(MakeShape(0.035, 0.035, 0.04, 0.7, 0.6).Volume(), 2.80e-4, 0.005e-4);

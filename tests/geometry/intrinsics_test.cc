@@ -9,7 +9,8 @@ namespace {
 
 TEST(IntrinsicsTest, EightyDegreeCameraHasBaselineFocalLength) {
   const Intrinsics k = Intrinsics::FromHorizontalFov(640, 480, 80.0 * M_PI / 180.0);
-  EXPECT_NEAR(k.fx, 381.36, 0.01) << "SPEC: fx = fy ~ 381.4 px for 640 px and HFOV 80 deg";
+  EXPECT_NEAR(k.fx, 381.36, 0.01)
+      << "baseline camera: fx = fy = 320 / tan(40 deg) ~ 381.4 px for 640 px and HFOV 80 deg";
   EXPECT_DOUBLE_EQ(k.fx, k.fy);
   EXPECT_DOUBLE_EQ(k.cx, 320.0);
   EXPECT_DOUBLE_EQ(k.cy, 240.0);

@@ -1,4 +1,4 @@
-// The trial loop end to end on scenario 1 with short budgets (SPEC section 7).
+// The trial loop end to end on scenario 1 with short budgets.
 #include "experiments/harness/trial.h"
 
 #include <gtest/gtest.h>

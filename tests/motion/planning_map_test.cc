@@ -1,5 +1,5 @@
 // The planner against the perceived map: OMPL RRTConnect with the validity of a MapCollisionChecker
-// built from a real OccupancyMap (SPEC section 6 (b)).
+// built from a real OccupancyMap.
 #include <gtest/gtest.h>
 
 #include <cmath>

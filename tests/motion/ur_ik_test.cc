@@ -93,7 +93,7 @@ TEST_F(UrIkTest, RandomRoundTripsReproduceThePoseAndContainTheOriginal) {
     }
     total_solutions += solutions.size();
   }
-  // Generic poses have up to 8 solutions; reference/models.md measured 7.2 on average.
+  // Generic poses have up to 8 solutions; random poses were measured at 7.2 on average.
   EXPECT_GT(total_solutions / 10000.0, 6.0);
 }
 

@@ -59,7 +59,7 @@ TEST(DissimilarityTest, IsSymmetric) {
   EXPECT_NEAR(Dissimilarity(a, b, kDefault), Dissimilarity(b, a, kDefault), kTol);
 }
 
-// Just inside both thresholds the value is at most 1 - cos(theta): the formula of SPEC section 5
+// Just inside both thresholds the value is at most 1 - cos(theta): the formula (dissimilarity.h)
 // jumps to 1 at the thresholds.
 TEST(DissimilarityTest, JustInsideBothThresholdsIsOneMinusCosTheta) {
   const double angle = kDefault.theta_thresh_rad - 1e-9;

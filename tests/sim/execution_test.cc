@@ -29,7 +29,7 @@ Eigen::VectorXd Arm(double q1, double q2, double q3, double q4, double q5, doubl
   return q;
 }
 
-// SPEC section 6: arm joints pi rad/s and pi rad/s^2.
+// The arm's limits: pi rad/s (the URDF) and pi rad/s^2 (TrajectoryConfig's default).
 motion::Trajectory Timed(const std::vector<Eigen::VectorXd>& path) {
   const Eigen::VectorXd limit = Eigen::VectorXd::Constant(path.front().size(), M_PI);
   return motion::Trajectory::FromPath(path, motion::MotionLimits{limit, limit});

@@ -14,7 +14,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// The baseline camera of SPEC section 2: 640x480, 80 degrees horizontal (fx = fy ~ 381.4 px).
+// The baseline camera: 640x480, 80 degrees horizontal (fx = fy ~ 381.4 px).
 Intrinsics Camera() { return Intrinsics::FromHorizontalFov(640, 480, 80.0 * kPi / 180.0); }
 // The default projector: the same image size, 90 degrees horizontal.
 Intrinsics Projector() { return Intrinsics::FromHorizontalFov(640, 480, 90.0 * kPi / 180.0); }
