@@ -23,7 +23,7 @@ struct ClusteringConfig {
   // radius) differ by far less. 0 is plain Euclidean clustering, as the paper describes it.
   // The default, 45 degrees, departs from it: with plain clustering the scenario-1 ring's two pairs
   // of fruits that hang 7.5 mm apart (capsicum_6's fruits 1 and 3) become one cluster each, fitted
-  // as one shape over two fruits, which misses the issue-3 Chamfer target (5.54 mm against 4) and
+  // as one shape over two fruits, which misses the ring's 4 mm Chamfer target (5.54 mm) and
   // costs trial means; the paper itself rejects instance maps that
   // "merged multiple closely positioned fruits". On the ring
   // every angle from 0.35 to 1.40 rad (20-80 degrees) separates both pairs and splits no fruit;

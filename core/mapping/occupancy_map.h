@@ -16,8 +16,8 @@
 
 namespace nbv::mapping {
 
-// The occupancy map of SPEC section 3 (an OctoMap) with RVP's region-of-interest (ROI) layer in the
-// same octree. Probabilities are given as probabilities; the map stores their log-odds.
+// The occupancy map (an OctoMap, 1 cm cells by default) with RVP's region-of-interest (ROI) layer
+// in the same octree. Probabilities are given as probabilities; the map stores their log-odds.
 struct OccupancyConfig {
   // Cell size. OctoMap's 16-bit keys then span +-32768 cells per axis (+-327.68 m at 1 cm).
   double resolution_m = 0.01;
