@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/view_ring.h"
 #include "core/common/rng.h"
 #include "core/mapping/occupancy_map.h"
 #include "core/mapping/occupied_voxels.h"
@@ -39,14 +40,7 @@ struct Fixture {
 std::vector<Pose> CandidateViews(const nbv::sim::World& world) {
   std::vector<Pose> views;
   for (const auto& plant : world.scenario().config.plants) {
-    const Eigen::Vector3d target = plant.position_m + Eigen::Vector3d(0, 0, 0.4);
-    for (int k = 0; k < 8; ++k) {
-      const double azimuth = 2.0 * M_PI * k / 8.0;
-      const double height = (k % 2 == 0) ? 0.1 : 0.3;
-      const Eigen::Vector3d eye =
-          target + Eigen::Vector3d(0.45 * std::cos(azimuth), 0.45 * std::sin(azimuth), height);
-      views.push_back(nbv::sim::LookAt(eye, target));
-    }
+    for (const Pose& view : nbv::bench::ViewRing(plant.position_m)) views.push_back(view);
   }
   return views;
 }

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench/view_ring.h"
 #include "core/common/rng.h"
 #include "core/completion/shape_tracker.h"
 #include "core/geometry/point_cloud.h"
@@ -80,30 +81,6 @@ struct Fixture {
   nbv::PointCloud next_surface;
 };
 
-// The candidate views around one plant: 0.45 m from its fruit zone, 8 azimuths, two heights.
-std::vector<Pose> CandidateViews(const Eigen::Vector3d& plant_W) {
-  std::vector<Pose> views;
-  const Eigen::Vector3d target = plant_W + Eigen::Vector3d(0, 0, 0.4);
-  for (int k = 0; k < 8; ++k) {
-    const double azimuth = 2.0 * M_PI * k / 8.0;
-    const double height = (k % 2 == 0) ? 0.1 : 0.3;
-    const Eigen::Vector3d eye =
-        target + Eigen::Vector3d(0.45 * std::cos(azimuth), 0.45 * std::sin(azimuth), height);
-    views.push_back(nbv::sim::LookAt(eye, target));
-  }
-  return views;
-}
-
-// An executed view as the trial records it for the planners (trial.cc's ExecutedView).
-planning::Viewpoint ExecutedView(const Pose& T_W_C) {
-  planning::Viewpoint v;
-  v.origin_W = T_W_C.translation();
-  v.direction_W = T_W_C.linear().col(2);
-  v.target_W = v.origin_W + v.direction_W;
-  v.T_W_C = T_W_C;
-  return v;
-}
-
 // ViewPipeline::Sense from the captured frame up to the maps: the fruit mask, the valid depth
 // back-projected into the world, the robot's own points (at the view's joints) removed.
 nbv::PointCloud PerceptionCloud(const Fixture& f, const View& view,
@@ -146,13 +123,13 @@ Fixture& Get() {
   auto sense = [&](const View& view) {
     f.pipeline->Sense(view.q, view.T_W_C, view.plan_length_s, sensor_rng);
     f.recorded.push_back(view);
-    f.past.push_back(ExecutedView(view.T_W_C));
+    f.past.push_back(planning::ExecutedView(view.T_W_C));
     arm.SetOccupied(nbv::mapping::OccupiedVoxels(f.pipeline->reconstruction().occupancy()), view.q);
   };
   sense({home, f.world->CameraPose(home), 0.0});
   bool have_next = false;
   for (size_t i = 0; i < plants.size() && !have_next; ++i) {
-    for (const Pose& candidate : CandidateViews(plants[i])) {
+    for (const Pose& candidate : nbv::bench::ViewRing(plants[i])) {
       const View& current = f.recorded.back();
       const auto reach = arm.Reach(candidate, current.q, reach_rng);
       if (!reach.reachable()) continue;

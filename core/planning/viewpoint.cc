@@ -61,4 +61,13 @@ Pose OrientedPose(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direct
   return T_W_C;
 }
 
+Viewpoint ExecutedView(const Pose& T_W_C) {
+  Viewpoint v;
+  v.origin_W = T_W_C.translation();
+  v.direction_W = T_W_C.linear().col(2);
+  v.target_W = v.origin_W + v.direction_W;
+  v.T_W_C = T_W_C;
+  return v;
+}
+
 }  // namespace nbv::planning

@@ -34,4 +34,8 @@ struct Viewpoint {
 Pose OrientedPose(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W,
                   const Eigen::Matrix3d& R_W_current);
 
+// A view the camera took at T_W_C, as the planners' past views: origin and direction (optical z)
+// from the pose, target one metre ahead.
+Viewpoint ExecutedView(const Pose& T_W_C);
+
 }  // namespace nbv::planning

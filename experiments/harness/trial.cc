@@ -45,15 +45,6 @@ Eigen::AlignedBox3d SamplingBox(const sim::WorkspaceConfig& workspace) {
   return Eigen::AlignedBox3d(min, workspace.max_m);
 }
 
-planning::Viewpoint ExecutedView(const Pose& T_W_C) {
-  planning::Viewpoint v;
-  v.origin_W = T_W_C.translation();
-  v.direction_W = T_W_C.linear().col(2);
-  v.target_W = v.origin_W + v.direction_W;
-  v.T_W_C = T_W_C;
-  return v;
-}
-
 void CountFailure(const MovePlan& move, MotionFailures* failures) {
   if (move.outcome == MoveOutcome::kUnreachable) {
     ++failures->unreachable;
@@ -212,7 +203,7 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
         result.cleared_cells +=
             arm.SetOccupied(mapping::OccupiedVoxels(reconstruction.occupancy()), q);
         row.obstacles_ms = obstacles_watch.ElapsedMs();
-        past.push_back(ExecutedView(T_W_C));
+        past.push_back(planning::ExecutedView(T_W_C));
         result.views.push_back(row);
         Stopwatch output_watch;
         WriteTextFile((dir / "views.csv").string(), config::ToCsv(result.views));

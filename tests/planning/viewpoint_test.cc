@@ -157,5 +157,17 @@ TEST(OrientedPoseDeathTest, ZeroOrNonFiniteDirectionIsABug) {
                "finite and non-zero");
 }
 
+TEST(ExecutedViewTest, TakesOriginAndOpticalZFromThePoseAndAimsOneMetreAhead) {
+  Pose T_W_C = Pose::Identity();
+  T_W_C.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  T_W_C.translation() = Eigen::Vector3d(0.3, -0.2, 1.1);
+  const Viewpoint v = ExecutedView(T_W_C);
+  EXPECT_EQ(v.origin_W, T_W_C.translation());
+  EXPECT_EQ(v.direction_W, Eigen::Vector3d(T_W_C.linear().col(2)));
+  EXPECT_NEAR((v.target_W - v.origin_W).norm(), 1.0, 1e-12);
+  EXPECT_TRUE(v.T_W_C.isApprox(T_W_C, 0.0)) << "the pose itself, unchanged";
+  EXPECT_EQ(v.shape_index, -1);
+}
+
 }  // namespace
 }  // namespace nbv::planning
