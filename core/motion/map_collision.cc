@@ -61,8 +61,7 @@ bool MapCollisionChecker::InCollision(const Eigen::VectorXd& q) const {
   const std::vector<Pose> T_W_L = robot_->LinkPoses(q);
   for (const LinkPrimitive& shape : shapes_) {
     const Pose T_W_S = T_W_L[static_cast<size_t>(shape.link)] * shape.T_L_S;
-    if (ForEachTouchedCell(shape, T_W_S, /*any_cell=*/true,
-                           [](const Eigen::Vector3i&) { return true; })) {
+    if (ForEachTouchedCell(shape, T_W_S, [](const Eigen::Vector3i&) { return true; })) {
       return true;
     }
   }
@@ -76,7 +75,7 @@ int MapCollisionChecker::ClearCellsTouching(const Eigen::VectorXd& q) {
   const std::vector<Pose> T_W_L = robot_->LinkPoses(q);
   for (const LinkPrimitive& shape : shapes_) {
     ForEachTouchedCell(shape, T_W_L[static_cast<size_t>(shape.link)] * shape.T_L_S,
-                       /*any_cell=*/false, [&](const Eigen::Vector3i& cell) {
+                       [&](const Eigen::Vector3i& cell) {
                          touched.push_back(cell);
                          return false;
                        });
@@ -88,7 +87,7 @@ int MapCollisionChecker::ClearCellsTouching(const Eigen::VectorXd& q) {
 
 template <typename Visit>
 bool MapCollisionChecker::ForEachTouchedCell(const LinkPrimitive& shape, const Pose& T_W_S,
-                                             bool any_cell, Visit&& visit) const {
+                                             Visit&& visit) const {
   const Eigen::Matrix3d R_W_S = T_W_S.linear();
   const Eigen::Matrix3d R_S_W = R_W_S.transpose();
   const Eigen::Vector3d t = T_W_S.translation();
@@ -112,7 +111,7 @@ bool MapCollisionChecker::ForEachTouchedCell(const LinkPrimitive& shape, const P
     return SquaredDistance(shape, local(p_W)) <= c2 && visit(cell);
   };
   // The centres of a block's cells lie within `reach` of the block's centre. The margin keeps
-  // the block decisions off the boundary, where rounding could disagree with the cell test.
+  // the skip off the boundary, where rounding could disagree with the cell test.
   const double reach = 0.5 * std::sqrt(3.0) * (kBlockCells - 1) * r;
   const double margin = 1e-6 * r;
   const Eigen::Vector3i block_lo(lo.x() >> kBlockShift, lo.y() >> kBlockShift,
@@ -127,10 +126,6 @@ bool MapCollisionChecker::ForEachTouchedCell(const LinkPrimitive& shape, const P
     const Eigen::Vector3i first = (block * kBlockCells).cwiseMax(lo);
     const Eigen::Vector3i last =
         (block * kBlockCells + Eigen::Vector3i::Constant(kBlockCells - 1)).cwiseMin(hi);
-    // Every cell of the block is within reach: one member decides the check.
-    if (any_cell && d + reach < c - margin) {
-      return occupied_.AnyInRange(first, last, [](const Eigen::Vector3i&) { return true; });
-    }
     return occupied_.AnyInRange(first, last, test_cell);
   });
 }

@@ -49,12 +49,11 @@ struct MapCollisionConfig {
 // Per check: forward kinematics, then per primitive (distal links first) the members of the
 // snapshot in the primitive's world AABB grown by that radius, each tested as above; the first hit
 // ends the check. The members are visited by blocks of 4 x 4 x 4 cells: a block whose centre is
-// farther from the primitive than the radius plus the block's reach is skipped, and a block near
-// enough that all its cells would count ends the check at once (distance to a convex shape
-// changes by at most the distance moved, and a margin leaves every close call to the cell test),
-// so the answer is the one the cell-by-cell test gives. Like every CollisionChecker, not for
-// concurrent use of one object (this one has no mutable state, but the interface promises nothing
-// more).
+// farther from the primitive than the radius plus the block's reach is skipped (distance to a
+// convex shape changes by at most the distance moved, and a margin leaves every close call to the
+// cell test), so the answer is the one the cell-by-cell test gives. Like every CollisionChecker,
+// not for concurrent use of one object (this one has no mutable state, but the interface promises
+// nothing more).
 class MapCollisionChecker final : public CollisionChecker {
  public:
   // The robot must outlive the checker; the snapshot is owned (pass an rvalue to move it in). The
@@ -78,11 +77,9 @@ class MapCollisionChecker final : public CollisionChecker {
 
  private:
   // Calls visit(cell) for every snapshot cell the shape at T_W_S touches until visit returns
-  // true; returns whether it did. With any_cell, a block that lies wholly within reach ends the
-  // call (returning true) without visiting its cells.
+  // true; returns whether it did.
   template <typename Visit>
-  bool ForEachTouchedCell(const LinkPrimitive& shape, const Pose& T_W_S, bool any_cell,
-                          Visit&& visit) const;
+  bool ForEachTouchedCell(const LinkPrimitive& shape, const Pose& T_W_S, Visit&& visit) const;
 
   const RobotModel* robot_;
   VoxelSet occupied_;
