@@ -286,7 +286,7 @@ TEST(MapCollisionTest, AgreesWithBruteForceOnRandomCellsAndJoints) {
 }
 
 // Solid balls of cells (like fruits and leaf clusters) around the arm: blocks of the checker that
-// are full, partly full and cut by the primitives' surfaces, where its block decisions act.
+// are full, partly full and cut by the primitives' surfaces, where its block skips act.
 TEST(MapCollisionTest, AgreesWithBruteForceOnDenseBlobsAndCountsTheSameTouchedCells) {
   Rng rng(5);
   int num_colliding = 0;
