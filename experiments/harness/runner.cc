@@ -314,25 +314,8 @@ int RunExperiment(const RunnerOptions& options, std::ostream& out, std::ostream&
   const BlockedSignals signals;
   const Clock::time_point start = Clock::now();
   int done = 0, failed = 0;
-  InvocationRecord invocation;
-  invocation.started_utc = UtcNow();
-  invocation.jobs = options.jobs;
-  invocation.cores = AvailableCores();
-  invocation.already_done = already;
-  // Appends this invocation's row to invocations.csv (rows of earlier runs are kept).
-  const auto record_invocation = [&](int stopped_by_signal) {
-    invocation.ran = done + failed;
-    invocation.ok = done;
-    invocation.failed = failed;
-    invocation.stopped_by = stopped_by_signal != 0 ? SignalName(stopped_by_signal) : "";
-    invocation.wall_time_s = SecondsSince(start);
-    const std::string path = (dir / "invocations.csv").string();
-    std::vector<InvocationRecord> rows;
-    if (fs::exists(path))
-      rows = config::FromCsv<InvocationRecord>(config::ReadTextFile(path), path);
-    rows.push_back(invocation);
-    WriteTextFile(path, config::ToCsv(rows));
-  };
+  const std::string started_utc = UtcNow();
+
   std::map<pid_t, Running> running;
   size_t next = 0;
   double finished_wall_s = 0.0;
@@ -455,7 +438,25 @@ int RunExperiment(const RunnerOptions& options, std::ostream& out, std::ostream&
     err << "\n";
   }
   const double elapsed = SecondsSince(start);
-  record_invocation(stopped_by);
+  // This invocation's row of invocations.csv (the rows of earlier runs are kept).
+  InvocationRecord invocation;
+  invocation.started_utc = started_utc;
+  invocation.jobs = options.jobs;
+  invocation.cores = AvailableCores();
+  invocation.already_done = already;
+  invocation.ran = done + failed;
+  invocation.ok = done;
+  invocation.failed = failed;
+  invocation.stopped_by = stopped_by != 0 ? SignalName(stopped_by) : "";
+  invocation.wall_time_s = elapsed;
+  const std::string invocations_path = (dir / "invocations.csv").string();
+  std::vector<InvocationRecord> invocations;
+  if (fs::exists(invocations_path)) {
+    invocations =
+        config::FromCsv<InvocationRecord>(config::ReadTextFile(invocations_path), invocations_path);
+  }
+  invocations.push_back(invocation);
+  WriteTextFile(invocations_path, config::ToCsv(invocations));
   if (stopped_by != 0) {
     out << "stopped by " << SignalName(stopped_by) << " after " << Duration(elapsed) << ": " << done
         << " trials completed in this run, " << static_cast<int>(pending.size()) - done - failed
