@@ -142,6 +142,7 @@ ShapeTracker::UpdateSummary ShapeTracker::UpdateActive(const PointCloud& surface
     shape.outcome = old.outcome;
     shape.fit_message = std::move(old.fit_message);
     shape.fit_iterations = old.fit_iterations;
+    shape.fit_cost = old.fit_cost;
     shape.warm_started = old.warm_started;
     shape.center_estimate_W = old.center_estimate_W;
     shape.fit_points = old.fit_points;
@@ -206,8 +207,22 @@ void ShapeTracker::Fit(TrackedShape* shape, UpdateSummary* summary) const {
   bool warm = config_.warm_start && shape->has_fit;
   const std::vector<Eigen::Vector3d> fit_points =
       StridedSubset(shape->points_W, config_.max_fit_points);
-  FitResult fit = FitSuperellipsoid(fit_points, shape->center_estimate_W, config_.fit,
-                                    warm ? &shape->shape : nullptr);
+  FitResult fit;
+  if (!config_.warm_start && shape->fit_on_latest_points && shape->fits > 0) {
+    // Without warm starts every fit starts from the start shape, so a fit is a function of its
+    // points and centre estimate alone (Ceres is deterministic single-threaded), and both are
+    // those of the stored fit: the stored result is what fitting again would return. Everything
+    // below (counts, fit time) proceeds as after a fit.
+    fit.outcome = shape->outcome;
+    fit.message = shape->fit_message;
+    fit.shape = shape->shape;
+    fit.iterations = shape->fit_iterations;
+    fit.final_cost = shape->fit_cost;
+    ++summary->repeated_fits;
+  } else {
+    fit = FitSuperellipsoid(fit_points, shape->center_estimate_W, config_.fit,
+                            warm ? &shape->shape : nullptr);
+  }
   if (warm) {
     // The previous fit is only a second start: a warm refit of an ill-posed cluster continues
     // from wherever the last one stopped and can stay far from the fit the same points get from

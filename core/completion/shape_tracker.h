@@ -129,7 +129,10 @@ class ShapeTracker {
     // with one at fit.axis_min_m.
     int fits_at_axis_max = 0;
     int fits_at_axis_min = 0;
-    int reused_fits = 0;        // due shapes that kept their converged fit (unchanged cluster)
+    int reused_fits = 0;  // due shapes that kept their converged fit (unchanged cluster)
+    // Of `fitted`: fits of a cluster that is point for point the one of its last fit, without
+    // warm starts, whose result is the stored one (the same as fitting again, not computed).
+    int repeated_fits = 0;
     int center_estimates = 0;   // normals + centre estimates computed (not kept from the last fit)
     int entering_planning = 0;  // active shapes whose missing surface enters planning
     int new_ids = 0;            // clusters that could not be associated with a previous shape
@@ -150,8 +153,10 @@ class ShapeTracker {
   // 4. Fits: every active shape, and every inactive one that was never fitted or whose last fit
   //    is at least inactive_refit_interval_s of plan length old; the others keep their previous
   //    fit (with the new points). A fit estimates normals and the centre on the new points (kept
-  //    from the last fit when the points are exactly those of the last fit: the same values) and
-  //    warm-starts from the previous fit of the same id when there is one. A failed fit is
+  //    from the last fit when the points are exactly those of the last fit: the same values) and,
+  //    with warm_start, also starts from the previous fit of the same id. Without warm_start, the
+  //    fit of such unchanged points is the stored one (repeated_fits), which is what fitting again
+  //    gives. A failed fit is
   //    recorded in the shape's outcome and message. With reuse_unchanged_fits, a due shape whose
   //    points are exactly those of its last fit, which converged, keeps it (reused_fits; its
   //    fits count and last fit time stay).

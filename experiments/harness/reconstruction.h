@@ -49,7 +49,8 @@ struct ViewTiming {
 
 // The superellipsoid fits of a whole trial, summed over its views (ShapeTracker::UpdateSummary):
 // how many ran, failed, also started warm and were won by the start shape, and how many ended
-// with a semi-axis at the upper or lower bound (a fit grown to axis_max_m is a runaway).
+// with a semi-axis at the upper or lower bound (a fit grown to axis_max_m is a runaway), and how
+// many were of unchanged points and took the stored result instead of computing it again.
 struct FitCounts {
   int fits = 0;
   int failed = 0;
@@ -57,6 +58,7 @@ struct FitCounts {
   int cold_kept = 0;
   int at_axis_max = 0;
   int at_axis_min = 0;
+  int repeated = 0;
 
   void Add(const completion::ShapeTracker::UpdateSummary& s) {
     fits += s.fitted;
@@ -65,6 +67,7 @@ struct FitCounts {
     cold_kept += s.cold_fits_kept;
     at_axis_max += s.fits_at_axis_max;
     at_axis_min += s.fits_at_axis_min;
+    repeated += s.repeated_fits;
   }
 
   template <typename Archive>
@@ -75,6 +78,7 @@ struct FitCounts {
     a->Visit("cold_kept", &cold_kept);
     a->Visit("at_axis_max", &at_axis_max);
     a->Visit("at_axis_min", &at_axis_min);
+    a->Visit("repeated", &repeated);
   }
 };
 

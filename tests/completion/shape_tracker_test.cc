@@ -375,20 +375,65 @@ TEST(ShapeTrackerTest, UnchangedClustersKeepTheirConvergedFits) {
   }
 }
 
-TEST(ShapeTrackerTest, RefittingAnUnchangedClusterReturnsItsConvergedFit) {
-  // The default: unchanged clusters are refit too (as in the paper), and for well-posed fits the
-  // refit from the converged fit (the warm start) lands on it again, to well below anything a
-  // metric resolves (0.1 % of volume, 50 um), which is what makes reuse_unchanged_fits a fair
-  // speed option for such fits. With the baseline's per-point priors (the default) the cost is
-  // n times larger and Ceres' relative tolerances stop within ~0.05 % and ~20 um.
+TEST(ShapeTrackerTest, ARepeatedFitIsWhatFittingAgainGives) {
+  // Without warm starts (the default) the fit of unchanged points is taken from the last one
+  // instead of being computed: it must equal, bit for bit, a fit computed afresh from the same
+  // points and centre estimate, and count as a fit in every respect.
+  Rng rng(26);
+  PointCloud cloud;
+  for (int k = 0; k < 3; ++k) Append(SeenSurface(Fruit(GridCenter(k)), 300, rng), &cloud);
+  ShapeCompletionConfig config;
+  ASSERT_FALSE(config.warm_start);
+  ShapeTracker tracker(config);
+  tracker.Update(cloud, 0.0);
+  const auto summary = tracker.Update(cloud, 1.0);
+  EXPECT_EQ(summary.repeated_fits, 3) << "every cluster is unchanged";
+  EXPECT_EQ(summary.fitted, 3) << "a repeated fit is a fit";
+  EXPECT_EQ(summary.reused_fits, 0) << "reuse_unchanged_fits is off by default";
+  for (const TrackedShape& t : tracker.shapes()) {
+    const FitResult fresh = FitSuperellipsoid(t.points_W, t.center_estimate_W, config.fit);
+    EXPECT_EQ(t.outcome, fresh.outcome) << "id " << t.id;
+    EXPECT_EQ(t.fit_message, fresh.message) << "id " << t.id;
+    EXPECT_EQ(t.fit_iterations, fresh.iterations) << "id " << t.id;
+    EXPECT_EQ(t.fit_cost, fresh.final_cost) << "id " << t.id;
+    EXPECT_EQ(t.shape.T_W_S.matrix(), fresh.shape.T_W_S.matrix()) << "id " << t.id;
+    EXPECT_EQ(t.shape.semi_axes_m, fresh.shape.semi_axes_m) << "id " << t.id;
+    EXPECT_EQ(t.shape.e1, fresh.shape.e1) << "id " << t.id;
+    EXPECT_EQ(t.shape.e2, fresh.shape.e2) << "id " << t.id;
+    EXPECT_EQ(t.fits, 2) << "id " << t.id;
+    EXPECT_EQ(t.last_fit_plan_length_s, 1.0) << "id " << t.id << ": fitted at the latest update";
+  }
+}
+
+TEST(ShapeTrackerTest, AChangedClusterIsFittedAgain) {
+  // Fruit 1's points come in reverse order the second time: not the points of its last fit, so
+  // its fit is computed, while the other two are repeated.
+  Rng rng(27);
+  const auto seen = SeenFruits(3, rng);
+  ShapeTracker tracker({});
+  tracker.Update(CloudOf({seen[0], seen[1], seen[2]}), 0.0);
+  const auto summary = tracker.Update(CloudOf({seen[0], Reversed(seen[1]), seen[2]}), 1.0);
+  EXPECT_EQ(summary.fitted, 3);
+  EXPECT_EQ(summary.repeated_fits, 2) << "fruits 0 and 2 are unchanged, fruit 1 is not";
+}
+
+TEST(ShapeTrackerTest, WarmRefittingAnUnchangedClusterReturnsItsConvergedFit) {
+  // With warm starts, unchanged clusters are fitted again, and for well-posed fits the refit from
+  // the converged fit lands on it again, to well below anything a metric resolves (0.1 % of
+  // volume, 50 um), which is what makes reuse_unchanged_fits a fair speed option for such fits.
+  // With the baseline's per-point priors (the default) the cost is n times larger and Ceres'
+  // relative tolerances stop within ~0.05 % and ~20 um.
   Rng rng(24);
   PointCloud cloud;
   for (int k = 0; k < 3; ++k) Append(SeenSurface(Fruit(GridCenter(k)), 300, rng), &cloud);
-  ShapeTracker tracker({});
+  ShapeCompletionConfig config;
+  config.warm_start = true;
+  ShapeTracker tracker(config);
   tracker.Update(cloud, 0.0);
   const std::vector<TrackedShape> before = tracker.shapes();
   const auto summary = tracker.Update(cloud, 1.0);
   EXPECT_EQ(summary.reused_fits, 0) << "reuse is off by default";
+  EXPECT_EQ(summary.repeated_fits, 0) << "a warm fit is computed";
   EXPECT_EQ(summary.fitted, 3) << "every active shape is refit";
   EXPECT_EQ(summary.center_estimates, 0) << "unchanged points keep their normals and centre";
   for (size_t k = 0; k < before.size(); ++k) {
