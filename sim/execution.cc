@@ -31,10 +31,18 @@ double BoxDistance(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& p) {
 }  // namespace
 
 struct TrajectoryExecutor::Impl {
+  // A few plant geoms near each other, and a box around their bounding spheres.
+  struct Chunk {
+    Eigen::AlignedBox3d box;
+    std::vector<int> geoms;
+  };
   struct PlantGroup {
     Eigen::AlignedBox3d box;  // bounds every collision geom's bounding sphere
     std::vector<int> geoms;
+    // The geoms in runs of kChunkSize along the box's longest axis.
+    std::vector<Chunk> chunks;
   };
+  static constexpr size_t kChunkSize = 8;
 
   mutable internal::CollisionScene scene;
   ExecutionConfig config;
@@ -61,8 +69,16 @@ struct TrajectoryExecutor::Impl {
         const double d = BoxDistance(plant.box, scene.GeomCenter(r)) - scene.GeomRadius(r);
         gap = std::min(gap, d);
         if (d > 0.0) continue;
-        for (int p : plant.geoms) {
-          if (Collidable(r, p) && scene.Touching(r, p, 0.0)) touched->push_back(p);
+        const Eigen::Vector3d center = scene.GeomCenter(r);
+        const double radius = scene.GeomRadius(r);
+        for (const Chunk& chunk : plant.chunks) {
+          // Every sphere of the chunk lies in its box, so one the robot geom's sphere does not
+          // reach fails Touching's own bounding-sphere test (kept with a 1 um slack for
+          // rounding): skipping the chunk changes nothing.
+          if (BoxDistance(chunk.box, center) > radius + 1e-6) continue;
+          for (int p : chunk.geoms) {
+            if (Collidable(r, p) && scene.Touching(r, p, 0.0)) touched->push_back(p);
+          }
         }
       }
     }
@@ -125,7 +141,26 @@ TrajectoryExecutor::TrajectoryExecutor(const World& world, const ExecutionConfig
     plant.box.extend(c + r);
     plant.geoms.push_back(g);
   }
-  for (auto& [body, plant] : by_body) impl_->plants.push_back(std::move(plant));
+  for (auto& [body, plant] : by_body) {
+    int axis = 0;
+    plant.box.sizes().maxCoeff(&axis);
+    std::vector<int> order = plant.geoms;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return impl_->scene.GeomCenter(a)[axis] < impl_->scene.GeomCenter(b)[axis];
+    });
+    for (size_t i = 0; i < order.size(); i += Impl::kChunkSize) {
+      Impl::Chunk& chunk = plant.chunks.emplace_back();
+      for (size_t k = i; k < std::min(order.size(), i + Impl::kChunkSize); ++k) {
+        const int g = order[k];
+        const Eigen::Vector3d c = impl_->scene.GeomCenter(g);
+        const Eigen::Vector3d r = Eigen::Vector3d::Constant(m->geom_rbound[g]);
+        chunk.box.extend(c - r);
+        chunk.box.extend(c + r);
+        chunk.geoms.push_back(g);
+      }
+    }
+    impl_->plants.push_back(std::move(plant));
+  }
 }
 
 TrajectoryExecutor::~TrajectoryExecutor() = default;
