@@ -31,6 +31,7 @@ nbv_add_test(sim_test
 nbv_add_test(harness_test SOURCES harness/cli_test.cc harness/reconstruction_test.cc harness/provenance_test.cc
   harness/trial_test.cc harness/experiment_test.cc harness/records_test.cc harness/runner_test.cc
   harness/arm_motion_test.cc harness/defaults_doc_test.cc harness/determinism_test.cc
+  harness/report_test.cc
   DEPS nbv_harness nlohmann_json::nlohmann_json)
 # The runner tests run the nbvsc binary as a user does.
 add_dependencies(harness_test nbvsc)
@@ -38,6 +39,10 @@ target_compile_definitions(harness_test PRIVATE NBVSC_BINARY="$<TARGET_FILE:nbvs
 
 # The layers' dependency rules (tests/lint_includes.sh), checked on every test run.
 add_test(NAME lint.include_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint_includes.sh
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# The report's figure script (Debian's python3 with python3-matplotlib), on synthetic CSV files.
+add_test(NAME scripts.report_figures
+  COMMAND /usr/bin/python3 -m unittest tests/scripts/report_figures_test.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_subdirectory(mapping)
 add_subdirectory(completion)

@@ -19,6 +19,7 @@ const char* kHelp =
     "  run          run an experiment (experiments/*.yaml): every trial in its own process,\n"
     "               in parallel, resumable\n"
     "  run-trial    run one trial of an experiment's manifest (for schedulers)\n"
+    "  report       an experiment's tables, statistics and figures, beside the paper's\n"
     "  trial        one trial of a planner: sense, map, complete, plan, move until the budget\n"
     "  scenario     print the plants, fruits and ground-truth volumes of a scenario, or export\n"
     "               the ground truth\n"
@@ -39,7 +40,7 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
       {"render", cli::RunRender},           {"scenario", cli::RunScenario},
       {"reconstruct", cli::RunReconstruct}, {"move", cli::RunMove},
       {"trial", cli::RunTrialCommand},      {"run-trial", cli::RunTrialOfManifest},
-      {"run", cli::RunExperimentCommand}};
+      {"run", cli::RunExperimentCommand},   {"report", cli::RunReport}};
   const auto command = commands.find(args[0]);
   if (command == commands.end()) {
     err << "nbvsc: unknown command '" << args[0] << "'\n\n" << kHelp;

@@ -60,5 +60,6 @@ int RunTrialCommand(const std::vector<std::string>& args, std::ostream& out, std
 int RunTrialOfManifest(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int RunExperimentCommand(const std::vector<std::string>& args, std::ostream& out,
                          std::ostream& err);
+int RunReport(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace nbv::harness::cli
