@@ -4,8 +4,8 @@
     python3 scripts/same-results.py REFERENCE_DIR NEW_DIR
 
 Both folders are runner outputs (`nbvsc run` or `nbvsc run-trial`, with trials/<id>/). Every trial
-of NEW_DIR that REFERENCE_DIR also has is compared: views.csv with its timing columns (`*_ms`)
-left out, fruits.csv and shapes.csv as they are, and summary.json's `views`, `plan_length_s`,
+of NEW_DIR that REFERENCE_DIR also has is compared, in the columns both have (a newer build may
+add some): views.csv with its timing columns (`*_ms`) left out, fruits.csv and shapes.csv, and summary.json's `views`, `plan_length_s`,
 `contacts`, `end_reason`, `metrics` and `fits` (its keys that both have). Prints one line per
 trial and the first difference found; exits 1 when any trial differs, 2 when none could be
 compared.
@@ -35,13 +35,12 @@ def read_csv(path, drop_timing):
 
 
 def first_csv_difference(a, b):
+    """The first difference in the columns both tables have (a newer build may add columns)."""
     if len(a) != len(b):
         return f"{len(a)} rows against {len(b)}"
     for i, (x, y) in enumerate(zip(a, b)):
-        if x.keys() != y.keys():
-            return f"row {i + 1}: columns differ"
         for key in x:
-            if x[key] != y[key]:
+            if key in y and x[key] != y[key]:
                 return f"row {i + 1}, {key}: {x[key]} against {y[key]}"
     return None
 

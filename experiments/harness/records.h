@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -36,7 +37,12 @@ struct ViewRecord {
   // its number of missing points then; absent for the other branches.
   std::optional<double> target_shape_id;
   std::optional<double> target_missing_points;
-  int contacts = 0;       // robot-plant contact events of the move
+  int contacts = 0;  // robot-plant contact events of the move
+  // The move's joint-space path length: the sum over its waypoints of |dq| of every revolute
+  // joint (rad) and, apart, of every prismatic joint (m); the waypoints are joined by straight
+  // moves in joint space, so this is the length of the executed path.
+  double joint_travel_rad = 0.0;
+  double prismatic_travel_m = 0.0;
   int clusters = 0;       // clusters (tracked shapes) after this view
   int active_shapes = 0;  // of those, in the active set
   // Since the previous view: planning iterations that executed nothing, and the candidates whose
@@ -80,6 +86,8 @@ struct ViewRecord {
     a->Visit("target_shape_id", &target_shape_id);
     a->Visit("target_missing_points", &target_missing_points);
     a->Visit("contacts", &contacts);
+    a->Visit("joint_travel_rad", &joint_travel_rad);
+    a->Visit("prismatic_travel_m", &prismatic_travel_m);
     a->Visit("clusters", &clusters);
     a->Visit("active_shapes", &active_shapes);
     a->Visit("failed_iterations", &failed_iterations);
@@ -153,6 +161,11 @@ struct FruitRecord {
   std::optional<double> chamfer_reconstruction_to_truth_mm;
   std::optional<double> chamfer_truth_to_reconstruction_mm;
   std::optional<double> chamfer_mean_mm;
+  // Surface F-score, precision and recall (%) at 1, 2, ..., 10 mm (FScoreThresholdsMm): of the
+  // fruit's TSDF surface points against its true surface; absent when not matched.
+  std::array<std::optional<double>, 10> f_score_pct;
+  std::array<std::optional<double>, 10> precision_pct;
+  std::array<std::optional<double>, 10> recall_pct;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -169,6 +182,15 @@ struct FruitRecord {
     a->Visit("chamfer_reconstruction_to_truth_mm", &chamfer_reconstruction_to_truth_mm);
     a->Visit("chamfer_truth_to_reconstruction_mm", &chamfer_truth_to_reconstruction_mm);
     a->Visit("chamfer_mean_mm", &chamfer_mean_mm);
+    for (size_t k = 0; k < f_score_pct.size(); ++k) {
+      a->Visit("f_score_" + std::to_string(k + 1) + "mm", &f_score_pct[k]);
+    }
+    for (size_t k = 0; k < precision_pct.size(); ++k) {
+      a->Visit("precision_" + std::to_string(k + 1) + "mm", &precision_pct[k]);
+    }
+    for (size_t k = 0; k < recall_pct.size(); ++k) {
+      a->Visit("recall_" + std::to_string(k + 1) + "mm", &recall_pct[k]);
+    }
   }
 };
 

@@ -89,6 +89,20 @@ double ShareAt80(const TrialResult& trial) {
   return detected == 0 ? kNaN : 100.0 * good / detected;
 }
 
+// The mean of a per-fruit value over the trial's detected fruits that have it (NaN if none).
+template <typename Get>
+double MeanOverFruits(const TrialResult& trial, Get get) {
+  double sum = 0.0;
+  int n = 0;
+  for (const FruitRecord& f : trial.fruits) {
+    const std::optional<double> v = get(f);
+    if (!f.matched || !v) continue;
+    sum += *v;
+    ++n;
+  }
+  return n == 0 ? kNaN : sum / n;
+}
+
 std::string Sci(double p) {
   std::ostringstream out;
   if (p < 0.001) {
@@ -482,6 +496,50 @@ void RobustAccuracyTable(const Lookup& lookup, const Cells& cells, std::string* 
   *tex += t.str();
 }
 
+// The F-score at every threshold: one row per scenario and planner, one column per threshold.
+void FScoreTable(const Lookup& lookup, const Cells& cells, std::string* md, std::string* tex) {
+  std::ostringstream m, t;
+  m << "### Surface F-score at 1-10 mm [%]\n\nMean ± SE over the trials (n as above).\n\n"
+       "| Scenario | Planner |";
+  t << "\\begin{table}[t]\n\\centering\n\\caption{Surface F-score [\\%] of the detected "
+       "fruits at thresholds of 1 to 10\\,mm, mean over the trials.}\n\\begin{tabular}{ll"
+    << std::string(10, 'r') << "}\n\\toprule\nScenario & Planner";
+  for (int k = 1; k <= 10; ++k) {
+    m << " " << k << " mm |";
+    t << " & " << k << "\\,mm";
+  }
+  m << "\n|---|---|" <<
+      [] {
+        std::string s;
+        for (int k = 0; k < 10; ++k) s += "---|";
+        return s;
+      }()
+    << "\n";
+  t << " \\\\\n\\midrule\n";
+  for (const std::string& scenario : cells.scenarios) {
+    for (const std::string& grid : cells.grids) {
+      for (const std::string& planner : cells.planners) {
+        m << "| " << ScenarioName(scenario) << " | " << RowLabel(planner, grid) << " |";
+        t << ScenarioName(scenario) << " & " << RowLabel(planner, grid);
+        for (int k = 1; k <= 10; ++k) {
+          const CellText c =
+              FormatCell(lookup, cells, ReportMetric("f_score_" + std::to_string(k) + "mm"),
+                         {scenario, planner, grid});
+          m << " "
+            << (c.present ? (c.bold ? "**" + c.value + "**" : c.value) + " ± " + c.se : "n/a")
+            << " |";
+          t << " & " << (c.present ? (c.bold ? "\\textbf{" + c.value + "}" : c.value) : "n/a");
+        }
+        m << "\n";
+        t << " \\\\\n";
+      }
+    }
+  }
+  t << "\\bottomrule\n\\end{tabular}\n\\end{table}\n\n";
+  *md += m.str() + "\n";
+  *tex += t.str();
+}
+
 void TrialsTable(const Cells& cells, std::string* md) {
   std::ostringstream m;
   m << "### Trials\n\nComplete / failed / not run, per cell.\n\n| Planner |";
@@ -819,6 +877,20 @@ const std::vector<MetricDef>& ReportMetrics() {
        Better::kNone, 3},
       {"accuracy_area", "Volume accuracy averaged over the plan length", "%", Better::kHigher, 1},
       {"detected_area", "Detected fruits averaged over the plan length", "", Better::kHigher, 1},
+      {"f_score_1mm", "Surface F-score at 1 mm", "%", Better::kHigher, 1},
+      {"f_score_2mm", "Surface F-score at 2 mm", "%", Better::kHigher, 1},
+      {"f_score_3mm", "Surface F-score at 3 mm", "%", Better::kHigher, 1},
+      {"f_score_4mm", "Surface F-score at 4 mm", "%", Better::kHigher, 1},
+      {"f_score_5mm", "Surface F-score at 5 mm", "%", Better::kHigher, 1},
+      {"f_score_6mm", "Surface F-score at 6 mm", "%", Better::kHigher, 1},
+      {"f_score_7mm", "Surface F-score at 7 mm", "%", Better::kHigher, 1},
+      {"f_score_8mm", "Surface F-score at 8 mm", "%", Better::kHigher, 1},
+      {"f_score_9mm", "Surface F-score at 9 mm", "%", Better::kHigher, 1},
+      {"f_score_10mm", "Surface F-score at 10 mm", "%", Better::kHigher, 1},
+      {"precision_5mm", "Surface precision at 5 mm", "%", Better::kHigher, 1},
+      {"recall_5mm", "Surface recall at 5 mm", "%", Better::kHigher, 1},
+      {"joint_travel", "Joint-space path length, revolute joints", "rad", Better::kNone, 1},
+      {"prismatic_travel", "Joint-space path length, prismatic joints", "m", Better::kNone, 2},
       {"views", "Views", "", Better::kNone, 1},
       {"plan_length", "Plan length used", "s", Better::kNone, 1},
       {"contacts", "Robot-plant contact events", "", Better::kNone, 1},
@@ -851,6 +923,24 @@ double TrialValue(const TrialResult& trial, const std::string& metric) {
   }
   if (metric == "accuracy_area") return 100.0 * StepArea(trial, "mean_accuracy_fitted");
   if (metric == "detected_area") return StepArea(trial, "detected");
+  for (const char* prefix : {"f_score_", "precision_", "recall_"}) {
+    const std::string p = prefix;
+    if (metric.rfind(p, 0) != 0 || metric.size() < p.size() + 3) continue;
+    const int k = std::stoi(metric.substr(p.size())) - 1;
+    if (k < 0 || k >= 10) break;
+    return MeanOverFruits(trial, [&](const FruitRecord& f) {
+      return (p == "f_score_"     ? f.f_score_pct
+              : p == "precision_" ? f.precision_pct
+                                  : f.recall_pct)[k];
+    });
+  }
+  if (metric == "joint_travel" || metric == "prismatic_travel") {
+    double sum = 0.0;
+    for (const ViewRecord& v : trial.views) {
+      sum += metric == "joint_travel" ? v.joint_travel_rad : v.prismatic_travel_m;
+    }
+    return sum;
+  }
   if (metric == "views") return s.views;
   if (metric == "plan_length") return s.plan_length_s;
   if (metric == "contacts") return s.contacts;
@@ -1046,6 +1136,18 @@ Report MakeReport(const ExperimentResults& results, const std::vector<PaperValue
               &md, &tex);
   MetricTable(lookup, cells, ReportMetric("detected_area"),
               "The detected-fruit curve's area over [0, budget] divided by the budget.", &md, &tex);
+  MetricTable(lookup, cells, ReportMetric("f_score_5mm"),
+              "Of each detected fruit's TSDF surface points against its true surface: the "
+              "harmonic mean of precision (its points within 5 mm of the truth) and recall (true "
+              "points within 5 mm of it), mean over the detected fruits; every threshold from 1 "
+              "to 10 mm in the next table and in cells.csv.",
+              &md, &tex);
+  FScoreTable(lookup, cells, &md, &tex);
+  MetricTable(lookup, cells, ReportMetric("joint_travel"),
+              "The executed paths' length in joint space, revolute joints, over the whole trial.",
+              &md, &tex);
+  MetricTable(lookup, cells, ReportMetric("prismatic_travel"),
+              "The same for the prismatic joints (the gantry scenarios).", &md, &tex);
   MetricTable(lookup, cells, ReportMetric("views"), end, &md, &tex);
   MetricTable(lookup, cells, ReportMetric("plan_length"),
               "Trajectory time executed when the trial ended.", &md, &tex);

@@ -1,6 +1,7 @@
 #include "experiments/harness/trial.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -289,6 +290,17 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
         pending.kept = plan.kept;
         pending.attempts = attempts;
         pending.contacts = executed.contact_events;
+        const std::vector<Eigen::VectorXd>& waypoints = move.trajectory.waypoints();
+        for (size_t w = 1; w < waypoints.size(); ++w) {
+          for (int dof = 0; dof < world->robot().num_dofs(); ++dof) {
+            const double step = std::abs(waypoints[w][dof] - waypoints[w - 1][dof]);
+            if (world->robot().dof_type(dof) == motion::JointType::kPrismatic) {
+              pending.prismatic_travel_m += step;
+            } else {
+              pending.joint_travel_rad += step;
+            }
+          }
+        }
         if (candidate.shape_index >= 0) {
           const completion::TrackedShape& target =
               (*input.shapes)[static_cast<size_t>(candidate.shape_index)];

@@ -58,6 +58,34 @@ TEST(ChamferTest, TwoPointsAgainstOneIsAsymmetric) {
   EXPECT_EQ(r.n_truth, 1u);
 }
 
+TEST(ChamferTest, PrecisionRecallAndFScoreAtThresholds) {
+  // Reconstruction {0, 2 mm, 6 mm} against truth {0}: its points lie 0, 2 and 6 mm from the
+  // truth, the truth point 0 mm from it. Precision at 1, 2.5, 7 mm: 1/3, 2/3, 3/3; recall 100 %
+  // at each; F = 2 P R / (P + R): 50, 80, 100 %.
+  const ChamferResult r = Chamfer({Eigen::Vector3d::Zero(), {0.002, 0.0, 0.0}, {0.0, 0.006, 0.0}},
+                                  {{0.0, 0.0, 0.0}}, {1.0, 2.5, 7.0});
+  ASSERT_TRUE(r.valid);
+  ASSERT_EQ(r.f_score_pct.size(), 3u);
+  EXPECT_NEAR(r.precision_pct[0], 100.0 / 3.0, 1e-9);
+  EXPECT_NEAR(r.precision_pct[1], 200.0 / 3.0, 1e-9);
+  EXPECT_NEAR(r.precision_pct[2], 100.0, 1e-9);
+  for (double recall : r.recall_pct) EXPECT_NEAR(recall, 100.0, 1e-9);
+  EXPECT_NEAR(r.f_score_pct[0], 50.0, 1e-9);
+  EXPECT_NEAR(r.f_score_pct[1], 80.0, 1e-9);
+  EXPECT_NEAR(r.f_score_pct[2], 100.0, 1e-9);
+}
+
+TEST(ChamferTest, FScoreIsZeroWhenNothingIsWithinTheThreshold) {
+  // 5 mm apart: at 1 mm neither set has a point near the other (the benchmark's rule: F = 0).
+  const ChamferResult r = Chamfer({{0.005, 0.0, 0.0}}, {{0.0, 0.0, 0.0}}, {1.0});
+  ASSERT_EQ(r.f_score_pct.size(), 1u);
+  EXPECT_EQ(r.precision_pct[0], 0.0);
+  EXPECT_EQ(r.recall_pct[0], 0.0);
+  EXPECT_EQ(r.f_score_pct[0], 0.0);
+  EXPECT_TRUE(Chamfer({{0.005, 0.0, 0.0}}, {{0.0, 0.0, 0.0}}).f_score_pct.empty())
+      << "no thresholds, no scores";
+}
+
 TEST(ChamferTest, ShiftedGridIsTheShiftInBothDirections) {
   // A shift of (1, 2, 2) mm (length 3 mm) is below half the 10 mm spacing, so every point's
   // nearest neighbour is its own shifted copy: 3 mm both ways. Non-squared: 3, not 9.
