@@ -6,6 +6,11 @@
 
 namespace nbv::harness {
 
+const std::vector<double>& FScoreThresholdsMm() {
+  static const std::vector<double> thresholds = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  return thresholds;
+}
+
 std::vector<FruitTruth> MakeFruitTruth(const sim::World& world,
                                        const completion::FitConfig& fit_config) {
   std::vector<FruitTruth> truth;
@@ -26,7 +31,11 @@ std::vector<FruitTruth> MakeFruitTruth(const sim::World& world,
 }
 
 Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Detection>& detections,
-                    double max_match_distance_m) {
+                    double max_match_distance_m, SurfaceScoreCache* cache) {
+  if (cache != nullptr) {
+    cache->points.resize(truth.size());
+    cache->scores.resize(truth.size());
+  }
   Evaluation evaluation;
   std::vector<Eigen::Vector3d> detected_centers, truth_centers;
   for (const auto& d : detections) detected_centers.push_back(d.shape.T_W_S.translation());
@@ -50,7 +59,21 @@ Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Dete
     e.detected_volume_m3 = d.shape.Volume();
     e.accuracy_fitted = metrics::VolumeAccuracy(e.detected_volume_m3, t.fitted_volume_m3);
     e.accuracy_mesh = metrics::VolumeAccuracy(e.detected_volume_m3, t.mesh_volume_m3);
-    const metrics::ChamferResult chamfer = metrics::Chamfer(d.points_W, *t.surface_samples_W);
+    metrics::ChamferResult chamfer;
+    if (cache != nullptr && !d.points_W.empty() && cache->points[match.truth] == d.points_W) {
+      chamfer = cache->scores[match.truth];
+      ++cache->reused;
+    } else {
+      chamfer = metrics::Chamfer(d.points_W, *t.surface_samples_W, FScoreThresholdsMm());
+      if (cache != nullptr) {
+        cache->points[match.truth] = d.points_W;
+        cache->scores[match.truth] = chamfer;
+        ++cache->computed;
+      }
+    }
+    e.precision_pct = chamfer.precision_pct;
+    e.recall_pct = chamfer.recall_pct;
+    e.f_score_pct = chamfer.f_score_pct;
     e.chamfer_valid = chamfer.valid;
     e.chamfer_reconstruction_to_truth_mm = chamfer.reconstruction_to_truth_mm;
     e.chamfer_truth_to_reconstruction_mm = chamfer.truth_to_reconstruction_mm;
@@ -107,6 +130,11 @@ std::vector<FruitRecord> FruitRecords(const Evaluation& evaluation,
         r.chamfer_reconstruction_to_truth_mm = e.chamfer_reconstruction_to_truth_mm;
         r.chamfer_truth_to_reconstruction_mm = e.chamfer_truth_to_reconstruction_mm;
         r.chamfer_mean_mm = e.chamfer_mean_mm;
+        for (size_t k = 0; k < e.f_score_pct.size() && k < r.f_score_pct.size(); ++k) {
+          r.f_score_pct[k] = e.f_score_pct[k];
+          r.precision_pct[k] = e.precision_pct[k];
+          r.recall_pct[k] = e.recall_pct[k];
+        }
       }
     }
     rows.push_back(std::move(r));

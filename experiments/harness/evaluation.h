@@ -8,6 +8,7 @@
 
 #include "core/completion/superellipsoid_fit.h"
 #include "core/geometry/superellipsoid.h"
+#include "core/metrics/chamfer.h"
 #include "experiments/harness/evaluation_metrics.h"
 #include "sim/world.h"
 
@@ -39,6 +40,9 @@ struct Detection {
 };
 
 // The evaluation of one ground-truth fruit.
+// The thresholds of the surface precision, recall and F-score: 1, 2, ..., 10 mm.
+const std::vector<double>& FScoreThresholdsMm();
+
 struct FruitEvaluation {
   int fruit_id = 0;
   bool matched = false;
@@ -51,6 +55,8 @@ struct FruitEvaluation {
   double chamfer_reconstruction_to_truth_mm = 0.0;  // accuracy (the tables' default)
   double chamfer_truth_to_reconstruction_mm = 0.0;  // completeness
   double chamfer_mean_mm = 0.0;
+  // At kFScoreThresholdsMm, when chamfer_valid (metrics::ChamferResult): percentages.
+  std::vector<double> precision_pct, recall_pct, f_score_pct;
 };
 
 struct Evaluation {
@@ -58,10 +64,26 @@ struct Evaluation {
   EvaluationMetrics summary;
 };
 
+// A fitted centre within this distance of a fruit's centre can detect it (the paper's 10 cm).
+inline constexpr double kMaxMatchDistanceM = 0.10;
+
+// The surface scores (metrics::Chamfer) of each fruit's last evaluation and the detection points
+// they were computed from: a fruit matched again to exactly those points (the same points in the
+// same order, as a view that did not touch the fruit's cluster leaves them) has the same scores,
+// so they are not computed again. Kept by the caller across a trial's views.
+struct SurfaceScoreCache {
+  std::vector<std::vector<Eigen::Vector3d>> points;  // by truth index
+  std::vector<metrics::ChamferResult> scores;
+  int computed = 0;  // scores computed, for tests
+  int reused = 0;
+};
+
 // Greedy one-to-one matching of detection centres to fruit centres (a fruit is detected if its
 // match lies within max_match_distance_m), then volume accuracy and Chamfer per detected fruit.
+// With a cache, unchanged detection points reuse their surface scores (the same values).
 Evaluation Evaluate(const std::vector<FruitTruth>& truth, const std::vector<Detection>& detections,
-                    double max_match_distance_m = 0.10);
+                    double max_match_distance_m = kMaxMatchDistanceM,
+                    SurfaceScoreCache* cache = nullptr);
 
 // The rows of fruits.csv (docs/outputs.md): one per ground-truth fruit, final state.
 // `shape_ids[i]` is the tracker id of detection i.

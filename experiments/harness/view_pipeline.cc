@@ -44,7 +44,8 @@ SensedView ViewPipeline::Sense(const Eigen::VectorXd& q, const Pose& T_W_C, doub
   }
   view.mapping_ms = stopwatch.ElapsedMs();
   stopwatch.Restart();
-  evaluation_ = Evaluate(truth_, reconstruction_.Detections());
+  evaluation_ =
+      Evaluate(truth_, reconstruction_.Detections(), kMaxMatchDistanceM, &surface_scores_);
   view.evaluation_ms = stopwatch.ElapsedMs();
   return view;
 }

@@ -57,6 +57,7 @@ class ViewPipeline {
   Reconstruction reconstruction_;
   bool occupancy_from_ideal_depth_;
   Evaluation evaluation_;
+  SurfaceScoreCache surface_scores_;
 };
 
 }  // namespace nbv::harness

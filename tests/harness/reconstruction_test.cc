@@ -111,6 +111,32 @@ TEST(EvaluationTest, MatchesDetectionsAndComputesAccuracyAndChamfer) {
   EXPECT_NEAR(*e.summary.mean_accuracy_fitted, 0.9, 1e-9);
 }
 
+TEST(EvaluationTest, UnchangedDetectionPointsReuseTheirSurfaceScores) {
+  // The detection near fruit 1 is evaluated three times: unchanged, its scores come from the
+  // cache (and equal the computed ones); with one more point they are computed again.
+  std::vector<Eigen::Vector3d> samples = {{1, 0, 0}, {1.01, 0, 0}, {1, 0.01, 0}};
+  std::vector<FruitTruth> truth(1);
+  truth[0].center_W = {1, 0, 0};
+  truth[0].surface_samples_W = &samples;
+  truth[0].fitted_volume_m3 = truth[0].mesh_volume_m3 = 1e-4;
+  Detection d;
+  d.shape.T_W_S.translation() = Eigen::Vector3d(1.0, 0, 0);
+  d.points_W = {{1.0, 0, 0.002}, {1.01, 0, 0.004}};
+  SurfaceScoreCache cache;
+  const Evaluation first = Evaluate(truth, {d}, kMaxMatchDistanceM, &cache);
+  const Evaluation again = Evaluate(truth, {d}, kMaxMatchDistanceM, &cache);
+  EXPECT_EQ(cache.computed, 1);
+  EXPECT_EQ(cache.reused, 1);
+  const Evaluation uncached = Evaluate(truth, {d});
+  EXPECT_EQ(again.fruits[0].chamfer_mean_mm, uncached.fruits[0].chamfer_mean_mm);
+  EXPECT_EQ(again.fruits[0].f_score_pct, uncached.fruits[0].f_score_pct);
+  d.points_W.push_back({1.0, 0.01, 0.001});
+  const Evaluation changed = Evaluate(truth, {d}, kMaxMatchDistanceM, &cache);
+  EXPECT_EQ(cache.computed, 2) << "new points, new scores";
+  EXPECT_EQ(changed.fruits[0].chamfer_mean_mm, Evaluate(truth, {d}).fruits[0].chamfer_mean_mm);
+  ASSERT_EQ(first.fruits[0].f_score_pct.size(), FScoreThresholdsMm().size());
+}
+
 TEST(EvaluationTest, NothingDetectedGivesNoMeansRatherThanAPerfectScore) {
   std::vector<Eigen::Vector3d> samples = {{0, 0, 0}};
   std::vector<FruitTruth> truth(1);
