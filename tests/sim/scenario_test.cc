@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/common/error.h"
 #include "sim/world.h"
@@ -57,6 +61,49 @@ TEST(ScenarioTest, FruitCentresReproduceTheReferenceLayout) {
         << "fruit " << index[i];
   }
 }
+
+// Every red fruit of the reference layout (data/reference_fruit_layout.csv) of a scenario: its
+// centre in the world.
+std::vector<Eigen::Vector3d> LayoutCentres(int scenario) {
+  std::ifstream in(RepoPath("data/reference_fruit_layout.csv"));
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<Eigen::Vector3d> centres;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    if (cells.size() != 13 || std::stoi(cells[0]) != scenario) continue;
+    centres.emplace_back(std::stod(cells[7]), std::stod(cells[8]), std::stod(cells[9]));
+  }
+  return centres;
+}
+
+class ScenarioLayoutTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(ScenarioLayoutTest, EveryFruitOfTheReferenceLayoutIsThere) {
+  // The layout rounds to millimetres per scenario and the templates average the offsets over
+  // the scenarios that use them, so centres agree to about a millimetre.
+  const int scenario = GetParam();
+  const auto world = World::Create(
+      LoadScenario(RepoPath("scenarios/scenario" + std::to_string(scenario) + ".yaml")));
+  const std::vector<Eigen::Vector3d> layout = LayoutCentres(scenario);
+  ASSERT_FALSE(layout.empty()) << "no rows of scenario " << scenario << " in the layout";
+  ASSERT_EQ(world->fruits().size(), layout.size());
+  for (size_t i = 0; i < layout.size(); ++i) {
+    double nearest = 1e9;
+    for (const auto* fruit : world->fruits()) {
+      nearest = std::min(nearest, (fruit->center_W - layout[i]).norm());
+    }
+    EXPECT_LT(nearest, 1.5e-3) << "layout row " << i << " of scenario " << scenario << " at "
+                               << layout[i].transpose();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperScenarios, ScenarioLayoutTest, ::testing::Values(1, 2, 3),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return "scenario" + std::to_string(info.param);
+                         });
 
 TEST(ScenarioTest, SamePlantSeedGivesIdenticalWorld) {
   const Scenario scenario = LoadScenario(RepoPath("scenarios/scenario1.yaml"));
