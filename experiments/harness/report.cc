@@ -1102,56 +1102,55 @@ Report MakeReport(const ExperimentResults& results, const std::vector<PaperValue
     md += "\n";
   }
   md += "## Tables\n\n";
+  // The tables in order: a metric and its caption's note; "robust" and "f_scores" are the two
+  // tables of several values per cell.
   const std::string end = "At the end of the budget.";
-  MetricTable(lookup, cells, ReportMetric("volume_accuracy_fitted"),
-              "Against the superellipsoid fitted to each fruit's true surface (the paper's "
-              "Table I), mean over the detected fruits of each trial.",
-              &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("volume_accuracy_mesh"),
-              "Against each fruit's exact mesh volume.", &md, &tex);
-  RobustAccuracyTable(lookup, cells, &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("share_at_80_fitted"),
-              "Per trial: the share of its detected fruits at >= 80 % (fitted ground truth).", &md,
-              &tex);
-  MetricTable(lookup, cells, ReportMetric("chamfer_r2t"),
-              "Variant: reconstruction to truth (each detected fruit's TSDF surface points to "
-              "its true surface; the paper's Table II), mean over the detected fruits.",
-              &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("chamfer_t2r"),
-              "Variant: truth to reconstruction (completeness).", &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("chamfer_mean"),
-              "Variant: the mean of the two directions.", &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("detected"), "Matched within 10 cm.", &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("detected_pct"), end, &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("center_error"), end, &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("planning_time"),
-              "Wall time of one viewpoint-planning iteration, the mean per trial (the paper's "
-              "Table III); machine-dependent.",
-              &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("targeted_planning_time"),
-              "NBV-SC's iterations of the targeted branch only.", &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("accuracy_area"),
-              "The mean volume-accuracy curve's area over [0, budget] divided by the budget "
-              "(0 before the first detection).",
-              &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("detected_area"),
-              "The detected-fruit curve's area over [0, budget] divided by the budget.", &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("f_score_5mm"),
-              "Of each detected fruit's TSDF surface points against its true surface: the "
-              "harmonic mean of precision (its points within 5 mm of the truth) and recall (true "
-              "points within 5 mm of it), mean over the detected fruits; every threshold from 1 "
-              "to 10 mm in the next table and in cells.csv.",
-              &md, &tex);
-  FScoreTable(lookup, cells, &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("joint_travel"),
-              "The executed paths' length in joint space, revolute joints, over the whole trial.",
-              &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("prismatic_travel"),
-              "The same for the prismatic joints (the gantry scenarios).", &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("views"), end, &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("plan_length"),
-              "Trajectory time executed when the trial ended.", &md, &tex);
-  MetricTable(lookup, cells, ReportMetric("contacts"), "Over the whole trial.", &md, &tex);
+  const std::vector<std::pair<std::string, std::string>> tables = {
+      {"volume_accuracy_fitted",
+       "Against the superellipsoid fitted to each fruit's true surface (the paper's Table I), "
+       "mean over the detected fruits of each trial."},
+      {"volume_accuracy_mesh", "Against each fruit's exact mesh volume."},
+      {"robust", ""},
+      {"share_at_80_fitted",
+       "Per trial: the share of its detected fruits at >= 80 % (fitted ground truth)."},
+      {"chamfer_r2t",
+       "Variant: reconstruction to truth (each detected fruit's TSDF surface points to its true "
+       "surface; the paper's Table II), mean over the detected fruits."},
+      {"chamfer_t2r", "Variant: truth to reconstruction (completeness)."},
+      {"chamfer_mean", "Variant: the mean of the two directions."},
+      {"detected", "Matched within 10 cm."},
+      {"detected_pct", end},
+      {"center_error", end},
+      {"planning_time",
+       "Wall time of one viewpoint-planning iteration, the mean per trial (the paper's Table "
+       "III); machine-dependent."},
+      {"targeted_planning_time", "NBV-SC's iterations of the targeted branch only."},
+      {"accuracy_area",
+       "The mean volume-accuracy curve's area over [0, budget] divided by the budget (0 before "
+       "the first detection)."},
+      {"detected_area", "The detected-fruit curve's area over [0, budget] divided by the budget."},
+      {"f_score_5mm",
+       "Of each detected fruit's TSDF surface points against its true surface: the harmonic mean "
+       "of precision (its points within 5 mm of the truth) and recall (true points within 5 mm of "
+       "it), mean over the detected fruits; every threshold from 1 to 10 mm in the next table "
+       "and in cells.csv."},
+      {"f_scores", ""},
+      {"joint_travel",
+       "The executed paths' length in joint space, revolute joints, over the whole trial."},
+      {"prismatic_travel", "The same for the prismatic joints (the gantry scenarios)."},
+      {"views", end},
+      {"plan_length", "Trajectory time executed when the trial ended."},
+      {"contacts", "Over the whole trial."},
+  };
+  for (const auto& [metric, note] : tables) {
+    if (metric == "robust") {
+      RobustAccuracyTable(lookup, cells, &md, &tex);
+    } else if (metric == "f_scores") {
+      FScoreTable(lookup, cells, &md, &tex);
+    } else {
+      MetricTable(lookup, cells, ReportMetric(metric), note, &md, &tex);
+    }
+  }
   TrialsTable(cells, &md);
   PaperTable(lookup, cells, paper, &md);
   md +=
