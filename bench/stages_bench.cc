@@ -270,6 +270,7 @@ void BM_ShapeCompletion(benchmark::State& state) {
   state.counters["active"] = summary.active;
   state.counters["fitted"] = summary.fitted;
   state.counters["refit_inactive"] = summary.refit_inactive;
+  state.counters["repeated"] = summary.repeated_fits;
 }
 BENCHMARK(BM_ShapeCompletion)->Unit(benchmark::kMillisecond);
 
