@@ -97,6 +97,13 @@ struct CsvRowReader::Impl {
   std::vector<std::string> cells;
   std::string file;
   int line = 0;
+  bool absent_keep_defaults = false;
+
+  // Whether the row has the key; false only for a key absent from a header that may lack it.
+  bool Has(std::string_view key) const {
+    if (!absent_keep_defaults) return true;
+    return std::find(keys.begin(), keys.end(), key) != keys.end();
+  }
 
   size_t Index(std::string_view key) const {
     for (size_t i = 0; i < keys.size(); ++i) {
@@ -146,8 +153,9 @@ struct CsvRowReader::Impl {
 };
 
 CsvRowReader::CsvRowReader(std::vector<std::string> keys, std::vector<std::string> cells,
-                           std::string file, int line)
+                           std::string file, int line, bool absent_keep_defaults)
     : impl_(std::make_unique<Impl>()) {
+  impl_->absent_keep_defaults = absent_keep_defaults;
   impl_->keys = std::move(keys);
   impl_->cells = std::move(cells);
   impl_->file = std::move(file);
@@ -161,9 +169,11 @@ CsvRowReader::CsvRowReader(std::vector<std::string> keys, std::vector<std::strin
 CsvRowReader::~CsvRowReader() = default;
 
 void CsvRowReader::Visit(std::string_view key, double* value, const Range& range) {
+  if (!impl_->Has(key)) return;
   *value = impl_->Double(key, range);
 }
 void CsvRowReader::Visit(std::string_view key, int* value, const Range& range) {
+  if (!impl_->Has(key)) return;
   const long long v = impl_->Integer(key);
   if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max() ||
       !range.Contains(static_cast<double>(v))) {
@@ -172,6 +182,7 @@ void CsvRowReader::Visit(std::string_view key, int* value, const Range& range) {
   *value = static_cast<int>(v);
 }
 void CsvRowReader::Visit(std::string_view key, std::uint64_t* value) {
+  if (!impl_->Has(key)) return;
   const std::string& text = impl_->Cell(key);
   char* end = nullptr;
   errno = 0;
@@ -182,15 +193,19 @@ void CsvRowReader::Visit(std::string_view key, std::uint64_t* value) {
   *value = v;
 }
 void CsvRowReader::Visit(std::string_view key, bool* value) {
+  if (!impl_->Has(key)) return;
   const std::string& text = impl_->Cell(key);
   if (text != "0" && text != "1")
     impl_->Fail(impl_->Index(key), "expected 0 or 1, got '" + text + "'");
   *value = text == "1";
 }
-void CsvRowReader::Visit(std::string_view key, std::string* value) { *value = impl_->Cell(key); }
+void CsvRowReader::Visit(std::string_view key, std::string* value) {
+  if (impl_->Has(key)) *value = impl_->Cell(key);
+}
 void CsvRowReader::Visit(std::string_view key, Eigen::Vector3d*, const Range&) { NotFlat(key); }
 void CsvRowReader::Visit(std::string_view key, std::vector<double>*, const Range&) { NotFlat(key); }
 void CsvRowReader::Visit(std::string_view key, std::optional<double>* value, const Range& range) {
+  if (!impl_->Has(key)) return;
   if (impl_->Cell(key).empty()) {
     value->reset();
   } else {
@@ -200,6 +215,7 @@ void CsvRowReader::Visit(std::string_view key, std::optional<double>* value, con
 void CsvRowReader::Visit(std::string_view key, std::vector<std::string>*) { NotFlat(key); }
 void CsvRowReader::VisitChoice(std::string_view key, std::string* value,
                                const std::vector<std::string>& choices) {
+  if (!impl_->Has(key)) return;
   const std::string& text = impl_->Cell(key);
   for (const std::string& c : choices) {
     if (c == text) {
@@ -293,6 +309,21 @@ void CheckHeader(const std::vector<std::string>& header, const std::vector<std::
       throw InputError(Where(file, 1, static_cast<int>(i) + 1) + "header column " +
                        std::to_string(i + 1) + " is '" + got + "', expected '" + want + "'");
     }
+  }
+}
+
+void CheckHeaderSubset(const std::vector<std::string>& header, const std::vector<std::string>& keys,
+                       const std::string& file) {
+  size_t next = 0;  // the first key a column may still be
+  for (size_t i = 0; i < header.size(); ++i) {
+    const auto it = std::find(keys.begin() + static_cast<long>(next), keys.end(), header[i]);
+    if (it == keys.end()) {
+      const bool known = std::find(keys.begin(), keys.end(), header[i]) != keys.end();
+      throw InputError(Where(file, 1, static_cast<int>(i) + 1) + "header column " +
+                       std::to_string(i + 1) + " '" + header[i] + "' " +
+                       (known ? "is out of order" : "is not a known column"));
+    }
+    next = static_cast<size_t>(it - keys.begin()) + 1;
   }
 }
 

@@ -58,9 +58,11 @@ class CsvWriter final : public Archive {
 // expected an integer, got 'x'").
 class CsvRowReader final : public Archive {
  public:
-  // `cells` in the header's order; `line` is the 1-based line of the row in `file`.
+  // `cells` in the header's order; `line` is the 1-based line of the row in `file`. With
+  // `absent_keep_defaults`, a key the header lacks leaves its field as it is (a table written
+  // before the field existed); otherwise visiting it is a programmer error.
   CsvRowReader(std::vector<std::string> keys, std::vector<std::string> cells, std::string file,
-               int line);
+               int line, bool absent_keep_defaults = false);
   ~CsvRowReader() override;
 
   void Visit(std::string_view key, double* value, const Range& range = {}) override;
@@ -99,6 +101,10 @@ std::vector<std::vector<std::string>> SplitRows(const std::string& text, const s
 // Throws unless `header` is exactly `keys` (naming the first difference).
 void CheckHeader(const std::vector<std::string>& header, const std::vector<std::string>& keys,
                  const std::string& file);
+// Throws unless `header` is `keys` with some left out, in the same order (naming the first
+// column that is not one of them, or out of order).
+void CheckHeaderSubset(const std::vector<std::string>& header, const std::vector<std::string>& keys,
+                       const std::string& file);
 }  // namespace csv_internal
 
 template <typename T>
@@ -132,6 +138,25 @@ std::vector<T> FromCsv(const std::string& text, const std::string& file) {
   std::vector<T> out;
   for (size_t i = 1; i < rows.size(); ++i) {
     CsvRowReader reader(keys, rows[i], file, lines[i]);
+    T record;
+    record.Serialize(&reader);
+    out.push_back(std::move(record));
+  }
+  return out;
+}
+
+// Reads a table written by an older version of the record: the header may lack some of the
+// record's columns (those keep their defaults), but every column it has must be one of the
+// record's, in the record's order.
+template <typename T>
+std::vector<T> FromCsvAllowingAbsentColumns(const std::string& text, const std::string& file) {
+  std::vector<int> lines;
+  const std::vector<std::vector<std::string>> rows = csv_internal::SplitRows(text, file, &lines);
+  const std::vector<std::string> header = rows.empty() ? std::vector<std::string>{} : rows[0];
+  csv_internal::CheckHeaderSubset(header, CsvKeys<T>(), file);
+  std::vector<T> out;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    CsvRowReader reader(header, rows[i], file, lines[i], /*absent_keep_defaults=*/true);
     T record;
     record.Serialize(&reader);
     out.push_back(std::move(record));

@@ -40,9 +40,9 @@ struct ViewRecord {
   int contacts = 0;  // robot-plant contact events of the move
   // The move's joint-space path length: the sum over its waypoints of |dq| of every revolute
   // joint (rad) and, apart, of every prismatic joint (m); the waypoints are joined by straight
-  // moves in joint space, so this is the length of the executed path.
-  double joint_travel_rad = 0.0;
-  double prismatic_travel_m = 0.0;
+  // moves in joint space, so this is the length of the executed path (0 for the home view).
+  std::optional<double> joint_travel_rad;
+  std::optional<double> prismatic_travel_m;
   int clusters = 0;       // clusters (tracked shapes) after this view
   int active_shapes = 0;  // of those, in the active set
   // Since the previous view: planning iterations that executed nothing, and the candidates whose

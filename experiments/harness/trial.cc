@@ -172,7 +172,9 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
     Eigen::VectorXd q = world->HomeJoints();
     double plan_length_s = 0.0;
     int consecutive_failures = 0;
-    ViewRecord pending;  // how the robot got to the next view
+    ViewRecord pending;              // how the robot got to the next view
+    pending.joint_travel_rad = 0.0;  // the home view: no move
+    pending.prismatic_travel_m = 0.0;
     pending.setup_ms = wall.ElapsedMs();
     bool sense = true;
     const Eigen::AlignedBox3d workspace(sc.workspace.min_m, sc.workspace.max_m);
@@ -291,16 +293,16 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
         pending.attempts = attempts;
         pending.contacts = executed.contact_events;
         const std::vector<Eigen::VectorXd>& waypoints = move.trajectory.waypoints();
+        double revolute_rad = 0.0, prismatic_m = 0.0;
         for (size_t w = 1; w < waypoints.size(); ++w) {
           for (int dof = 0; dof < world->robot().num_dofs(); ++dof) {
             const double step = std::abs(waypoints[w][dof] - waypoints[w - 1][dof]);
-            if (world->robot().dof_type(dof) == motion::JointType::kPrismatic) {
-              pending.prismatic_travel_m += step;
-            } else {
-              pending.joint_travel_rad += step;
-            }
+            (world->robot().dof_type(dof) == motion::JointType::kPrismatic ? prismatic_m
+                                                                           : revolute_rad) += step;
           }
         }
+        pending.joint_travel_rad = revolute_rad;
+        pending.prismatic_travel_m = prismatic_m;
         if (candidate.shape_index >= 0) {
           const completion::TrackedShape& target =
               (*input.shapes)[static_cast<size_t>(candidate.shape_index)];

@@ -42,6 +42,38 @@ TEST(CsvArchiveTest, AbsentValueIsAnEmptyCellNotZero) {
             "view,length_s,branch,matched,accuracy,seed\n2,0.1,home,0,,0\n");
 }
 
+TEST(CsvArchiveTest, AnOlderTableWithoutSomeColumnsKeepsTheirDefaults) {
+  // Written before `branch` and `seed` existed.
+  const std::vector<Row> rows = FromCsvAllowingAbsentColumns<Row>(
+      "view,length_s,matched,accuracy\n3,1.5,1,0.25\n", "old.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].view, 3);
+  EXPECT_EQ(rows[0].length_s, 1.5);
+  EXPECT_TRUE(rows[0].matched);
+  EXPECT_EQ(rows[0].accuracy, 0.25);
+  EXPECT_EQ(rows[0].branch, "home") << "absent: the default";
+  EXPECT_EQ(rows[0].seed, 0u) << "absent: the default";
+  EXPECT_THROW(FromCsv<Row>("view,length_s,matched,accuracy\n3,1.5,1,0.25\n", "old.csv"),
+               InputError)
+      << "the strict reader still wants every column";
+}
+
+TEST(CsvArchiveTest, AnOlderTableMustNotHaveUnknownOrReorderedColumns) {
+  try {
+    FromCsvAllowingAbsentColumns<Row>("view,colour\n1,red\n", "old.csv");
+    FAIL() << "an unknown column";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'colour' is not a known column"), std::string::npos)
+        << e.what();
+  }
+  try {
+    FromCsvAllowingAbsentColumns<Row>("length_s,view\n1,2\n", "old.csv");
+    FAIL() << "columns out of order";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'view' is out of order"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CsvArchiveTest, RoundTripIsExact) {
   Row a;
   a.view = 1;
