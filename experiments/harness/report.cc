@@ -359,6 +359,26 @@ CellText FormatCell(const Lookup& lookup, const Cells& cells, const MetricDef& m
   return text;
 }
 
+// Text for LaTeX: its special characters escaped, >= and ± as math.
+std::string Tex(const std::string& text) {
+  std::string out;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (text.compare(i, 2, ">=") == 0) {
+      out += "$\\geq$";
+      ++i;
+    } else if (text.compare(i, 2, "\xc2\xb1") == 0) {  // ±
+      out += "$\\pm$";
+      ++i;
+    } else if (c == '%' || c == '&' || c == '_' || c == '#' || c == '$') {
+      out += std::string("\\") + c;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 std::string Caption(const MetricDef& metric) {
   std::string caption = metric.label;
   if (!metric.unit.empty()) caption += " [" + metric.unit + "]";
@@ -383,17 +403,17 @@ void MetricTable(const Lookup& lookup, const Cells& cells, const MetricDef& metr
   m << "\n|---|";
   for (size_t i = 0; i < cells.scenarios.size(); ++i) m << "---|";
   m << "\n";
-  t << "\\begin{table}[t]\n\\centering\n\\caption{" << Caption(metric)
+  t << "\\begin{table}[t]\n\\centering\n\\caption{" << Tex(Caption(metric))
     << ": mean $\\pm$ SE over the trials";
   if (!DirectionNote(metric).empty()) t << "; " << DirectionNote(metric) << ", best in bold";
-  t << ". " << note << "}\n\\begin{tabular}{l" << std::string(cells.scenarios.size(), 'r')
+  t << ". " << Tex(note) << "}\n\\begin{tabular}{l" << std::string(cells.scenarios.size(), 'r')
     << "}\n\\toprule\nPlanner";
   for (const std::string& s : cells.scenarios) t << " & " << ScenarioName(s);
   t << " \\\\\n\\midrule\n";
   for (const std::string& grid : cells.grids) {
     for (const std::string& planner : cells.planners) {
       m << "| " << RowLabel(planner, grid) << " |";
-      t << RowLabel(planner, grid);
+      t << Tex(RowLabel(planner, grid));
       for (const std::string& scenario : cells.scenarios) {
         const CellText c = FormatCell(lookup, cells, metric, {scenario, planner, grid});
         if (!c.present) {
@@ -472,7 +492,7 @@ void RobustAccuracyTable(const Lookup& lookup, const Cells& cells, std::string* 
   for (const std::string& grid : cells.grids) {
     for (const std::string& planner : cells.planners) {
       m << "| " << RowLabel(planner, grid) << " |";
-      t << RowLabel(planner, grid);
+      t << Tex(RowLabel(planner, grid));
       for (const std::string& scenario : cells.scenarios) {
         const auto it = lookup.fruit_cells.find({scenario, planner, grid});
         if (it == lookup.fruit_cells.end()) {
@@ -520,7 +540,7 @@ void FScoreTable(const Lookup& lookup, const Cells& cells, std::string* md, std:
     for (const std::string& grid : cells.grids) {
       for (const std::string& planner : cells.planners) {
         m << "| " << ScenarioName(scenario) << " | " << RowLabel(planner, grid) << " |";
-        t << ScenarioName(scenario) << " & " << RowLabel(planner, grid);
+        t << Tex(ScenarioName(scenario)) << " & " << Tex(RowLabel(planner, grid));
         for (int k = 1; k <= 10; ++k) {
           const CellText c =
               FormatCell(lookup, cells, ReportMetric("f_score_" + std::to_string(k) + "mm"),
@@ -853,7 +873,7 @@ std::string ReadmeSnippet(const Lookup& lookup, const Cells& cells, const Meta& 
   }
   m << "\nMean ± SE over " << meta.trials << " trials (" << meta.experiment << ", commit "
     << meta.commit << ", " << meta.machine << ", " << meta.date << "; best per scenario in bold). "
-    << "Regenerate: `./build/release/nbvsc report " << dir << " --out " << dir << "`.\n";
+    << "Regenerate: `./build/release/nbvsc report " << dir << "` (into " << dir << "/report).\n";
   return m.str();
 }
 
@@ -935,11 +955,17 @@ double TrialValue(const TrialResult& trial, const std::string& metric) {
     });
   }
   if (metric == "joint_travel" || metric == "prismatic_travel") {
+    // NaN for a trial whose views.csv predates the columns (every value absent).
     double sum = 0.0;
+    bool any = false;
     for (const ViewRecord& v : trial.views) {
-      sum += metric == "joint_travel" ? v.joint_travel_rad : v.prismatic_travel_m;
+      const std::optional<double>& travel =
+          metric == "joint_travel" ? v.joint_travel_rad : v.prismatic_travel_m;
+      if (!travel) continue;
+      sum += *travel;
+      any = true;
     }
-    return sum;
+    return any ? sum : kNaN;
   }
   if (metric == "views") return s.views;
   if (metric == "plan_length") return s.plan_length_s;
@@ -1004,8 +1030,11 @@ ExperimentResults LoadExperimentResults(const std::string& dir) {
       if (t.summary.status == "ok" && t.summary.config_hash == spec.config_hash) {
         const std::string views = (fs::path(trial_dir) / "views.csv").string();
         const std::string fruits = (fs::path(trial_dir) / "fruits.csv").string();
-        t.views = config::FromCsv<ViewRecord>(config::ReadTextFile(views), views);
-        t.fruits = config::FromCsv<FruitRecord>(config::ReadTextFile(fruits), fruits);
+        // Tables of an older build may lack the newer columns (their measures are then absent).
+        t.views =
+            config::FromCsvAllowingAbsentColumns<ViewRecord>(config::ReadTextFile(views), views);
+        t.fruits =
+            config::FromCsvAllowingAbsentColumns<FruitRecord>(config::ReadTextFile(fruits), fruits);
         results.complete.push_back(std::move(t));
         continue;
       }

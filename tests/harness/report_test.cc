@@ -280,6 +280,23 @@ TEST(ReportTest, TheTablesMarkTheBestMeanAndTheSignificantTest) {
   EXPECT_NE(r.latex.find("\\toprule"), std::string::npos) << "booktabs";
 }
 
+TEST(ReportTest, TheLatexHasNoUnescapedSpecialCharacters) {
+  // A bare % would comment out the rest of a caption line, a bare & or _ break the table.
+  const std::vector<FakeTrial> trials = TwoCells();
+  const Report r = MakeReport(LoadExperimentResults(WriteExperiment(trials, trials.size())), {});
+  std::istringstream in(r.latex);
+  int line_number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_number;
+    if (line.rfind("%", 0) == 0) continue;  // a comment line of ours
+    for (size_t i = 0; i < line.size(); ++i) {
+      if (line[i] != '%' && line[i] != '_' && line[i] != '#') continue;
+      EXPECT_TRUE(i > 0 && line[i - 1] == '\\') << "line " << line_number << ": " << line;
+    }
+  }
+  EXPECT_NE(r.latex.find("$\\geq$ 80 \\%"), std::string::npos) << "'>= 80 %' as math";
+}
+
 TEST(ReportTest, WritesEveryFile) {
   const std::vector<FakeTrial> trials = TwoCells();
   const Report r = MakeReport(LoadExperimentResults(WriteExperiment(trials, trials.size())), {});
