@@ -201,7 +201,9 @@ def save(fig, report_dir, name, written):
     os.makedirs(figures, exist_ok=True)
     for extension in ("png", "pdf"):
         path = os.path.join(figures, "%s.%s" % (name, extension))
-        fig.savefig(path, dpi=DPI)
+        # No creation date in the PDF: the same CSV files give the same bytes.
+        metadata = {"CreationDate": None} if extension == "pdf" else None
+        fig.savefig(path, dpi=DPI, metadata=metadata)
         written.append(path)
     plt.close(fig)
 

@@ -594,7 +594,7 @@ void PaperTable(const Lookup& lookup, const Cells& cells, const std::vector<Pape
   std::ostringstream m;
   m << "## The paper side by side\n\nThe paper's published mean ± SE (its simulator, n = 10 per "
        "cell; `data/paper_results.csv` names the table of each) and ours. Absolute values are "
-       "not expected to agree; the orderings are what the findings below test.\n\n"
+       "not expected to agree; the orderings are what the claims table above tests.\n\n"
        "| Metric | Scenario | Planner | Paper | Ours (n) |\n|---|---|---|---|---|\n";
   for (const PaperValue& v : paper) {
     const MetricDef& metric = ReportMetric(v.metric);
