@@ -57,6 +57,24 @@ struct GridAxis {
   }
 };
 
+// A tolerance band of the regression gate (`nbvsc report --compare`): a cell's mean of `metric`
+// (a report metric, docs/report.md) may differ from the reference's by at most
+// max(abs, rel * |reference|).
+struct GateBand {
+  std::string metric;
+  double abs = 0.0;
+  double rel = 0.0;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("metric", &metric);
+    a->Visit("abs", &abs, config::Range::NonNegative());
+    a->Visit("rel", &rel, config::Range::NonNegative());
+    a->Require(!metric.empty(), "metric", "must name a report metric");
+    a->Require(abs > 0.0 || rel > 0.0, "abs", "a band needs abs or rel > 0");
+  }
+};
+
 struct ExperimentConfig {
   std::string name;
   std::string description;
@@ -69,6 +87,8 @@ struct ExperimentConfig {
   // Every combination of the axes' values is a variant (the first axis varies slowest); its
   // overrides come after `overrides`.
   std::vector<GridAxis> grid;
+  // The regression gate's bands (experiments/ci.yaml); empty for other experiments.
+  std::vector<GateBand> gate;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -80,6 +100,7 @@ struct ExperimentConfig {
     a->Visit("budget_s", &budget_s, config::Range::Positive());
     a->Visit("overrides", &overrides);
     a->Visit("grid", &grid);
+    a->Visit("gate", &gate);
     a->Require(!name.empty(), "name", "must not be empty");
     a->Require(!scenarios.empty(), "scenarios", "must list at least one scenario file");
     a->Require(!planners.empty(), "planners", "must list at least one planner");

@@ -1194,6 +1194,48 @@ Report MakeReport(const ExperimentResults& results, const std::vector<PaperValue
   return report;
 }
 
+std::vector<GateRow> CompareCells(const std::vector<CellRow>& reference,
+                                  const std::vector<CellRow>& current,
+                                  const std::vector<GateBand>& bands) {
+  std::map<std::tuple<std::string, std::string, std::string, std::string>, const CellRow*> now;
+  for (const CellRow& c : current) now[{c.scenario, c.planner, c.grid, c.metric}] = &c;
+  std::vector<GateRow> rows;
+  for (const GateBand& band : bands) {
+    ReportMetric(band.metric);  // an unknown metric is an error
+    for (const CellRow& ref : reference) {
+      if (ref.metric != band.metric) continue;
+      GateRow row;
+      row.scenario = ref.scenario;
+      row.planner = ref.planner;
+      row.grid = ref.grid;
+      row.metric = ref.metric;
+      row.reference = ref.mean;
+      const auto it = now.find({ref.scenario, ref.planner, ref.grid, ref.metric});
+      if (it != now.end()) row.value = it->second->mean;
+      row.band = std::max(band.abs, band.rel * std::abs(ref.mean.value_or(0.0)));
+      bool pass = false;
+      if (it == now.end()) {
+        pass = false;  // the cell is gone
+      } else if (!row.reference && !row.value) {
+        pass = true;
+      } else if (row.reference && row.value) {
+        pass = std::abs(*row.value - *row.reference) <= row.band;
+      }
+      row.verdict = pass ? "pass" : "FAIL";
+      rows.push_back(row);
+    }
+  }
+  return rows;
+}
+
+std::vector<CellRow> LoadReferenceCells(const std::string& dir) {
+  for (const fs::path& p : {fs::path(dir) / "cells.csv", fs::path(dir) / "report" / "cells.csv"}) {
+    if (fs::exists(p))
+      return config::FromCsv<CellRow>(config::ReadTextFile(p.string()), p.string());
+  }
+  return MakeReport(LoadExperimentResults(dir), {}).cells;
+}
+
 void WriteReport(const Report& report, const std::string& out_dir) {
   fs::create_directories(out_dir);
   const fs::path dir(out_dir);

@@ -284,6 +284,41 @@ struct Report {
 // Aggregates, tests and formats. `paper` may be empty (no side-by-side columns, no findings).
 Report MakeReport(const ExperimentResults& results, const std::vector<PaperValue>& paper);
 
+// One cell and metric of a regression comparison (`nbvsc report --compare`).
+struct GateRow {
+  std::string scenario;
+  std::string planner;
+  std::string grid;
+  std::string metric;
+  std::optional<double> reference;  // the reference's cell mean
+  std::optional<double> value;      // the new run's
+  double band = 0.0;                // max(abs, rel * |reference|)
+  std::string verdict;              // pass / FAIL (outside the band, or a cell or value missing)
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("scenario", &scenario);
+    a->Visit("planner", &planner);
+    a->Visit("grid", &grid);
+    a->Visit("metric", &metric);
+    a->Visit("reference", &reference);
+    a->Visit("value", &value);
+    a->Visit("band", &band);
+    a->Visit("verdict", &verdict);
+  }
+};
+
+// Every reference cell of every banded metric against the new run's: a cell passes when both
+// have a mean and they differ by at most the band, or when neither has one (no fruit detected
+// in either). A band naming an unknown metric is an InputError.
+std::vector<GateRow> CompareCells(const std::vector<CellRow>& reference,
+                                  const std::vector<CellRow>& current,
+                                  const std::vector<GateBand>& bands);
+
+// The cells of a reference for CompareCells: DIR/cells.csv of a report folder, else
+// DIR/report/cells.csv, else the aggregate of DIR as a runner output folder.
+std::vector<CellRow> LoadReferenceCells(const std::string& dir);
+
 // Writes the report's files into out_dir (created): report.md, tables.tex, cells.csv,
 // fruit_cells.csv, curves.csv, fruit_accuracy.csv, iterations.csv, tests.csv, paper.csv,
 // findings.csv, meta.json, readme_snippet.md. Each file is written whole or not at all.

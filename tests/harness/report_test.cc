@@ -15,6 +15,7 @@
 #include "core/config/json_archive.h"
 #include "experiments/harness/atomic_file.h"
 #include "experiments/harness/commands.h"
+#include "experiments/harness/runner.h"
 #include "tests/harness/test_files.h"
 
 namespace nbv::harness {
@@ -333,6 +334,80 @@ TEST(ReportTest, TheCommandRejectsAFolderThatIsNoExperiment) {
   std::ostringstream out, err;
   EXPECT_EQ(RunCli({"report", dir, "--no-figures"}, out, err), 2);
   EXPECT_NE(err.str().find("no manifest.json"), std::string::npos) << err.str();
+}
+
+// A one-trial experiment of scenario 1 with a gate; `extra` adds experiment keys.
+std::string WriteGateExperiment(const std::string& dir, const std::string& name,
+                                const std::string& extra) {
+  const std::string path = dir + "/" + name + ".yaml";
+  std::ofstream(path) << "name: " << name << "\nscenarios: [" << NBV_SOURCE_DIR
+                      << "/scenarios/scenario1.yaml]\nplanners: [nbvsc]\nseeds: [0]\n"
+                      << "gate:\n  - {metric: detected, abs: 0.5}\n"
+                      << "  - {metric: views, rel: 0.1}\n"
+                      << extra;
+  return path;
+}
+
+std::string RunGateExperiment(const std::string& experiment, const std::string& out) {
+  RunnerOptions options;
+  options.experiment_path = experiment;
+  options.out_dir = out;
+  options.jobs = 2;
+  options.executable = NBVSC_BINARY;
+  std::ostringstream sink;
+  EXPECT_EQ(RunExperiment(options, sink, sink), 0) << sink.str();
+  return out;
+}
+
+TEST(ReportTest, TheGateFailsADegradedRunAndPassesAnUnchangedOne) {
+  // The reference: 8 s of plan length. The degraded run: the same trial cut to 3 s, which
+  // executes fewer views and detects fewer fruits than the bands allow.
+  const std::string dir = testing::MakeTempDir("report_gate");
+  const std::string reference = RunGateExperiment(
+      WriteGateExperiment(dir, "gate", "budget_s: 8\noverrides: [write_ply=false]\n"),
+      dir + "/reference");
+  const std::string degraded = RunGateExperiment(
+      WriteGateExperiment(dir, "gate", "budget_s: 3\noverrides: [write_ply=false]\n"),
+      dir + "/degraded");
+  std::ostringstream out, err;
+  EXPECT_EQ(RunCli({"report", "--compare", reference, degraded}, out, err), 1)
+      << out.str() << err.str();
+  EXPECT_NE(out.str().find("FAIL"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("gate FAILED"), std::string::npos) << out.str();
+
+  std::ostringstream out2, err2;
+  EXPECT_EQ(RunCli({"report", "--compare", reference, reference}, out2, err2), 0)
+      << out2.str() << err2.str();
+  EXPECT_NE(out2.str().find("2 of 2 within their bands; gate passed"), std::string::npos)
+      << out2.str();
+}
+
+TEST(ReportTest, TheGateNeedsBandsInTheExperimentFile) {
+  const std::vector<FakeTrial> trials = TwoCells();
+  const std::string dir = WriteExperiment(trials, trials.size());
+  std::ostringstream out, err;
+  EXPECT_EQ(RunCli({"report", "--compare", dir, dir}, out, err), 2);
+  EXPECT_NE(err.str().find("experiment.yaml"), std::string::npos) << err.str();
+}
+
+TEST(ReportTest, CompareCellsAppliesTheLargerOfTheTwoBands) {
+  CellRow ref;
+  ref.scenario = "s";
+  ref.planner = "p";
+  ref.metric = "views";
+  ref.mean = 100.0;
+  CellRow now = ref;
+  now.mean = 108.0;
+  // max(abs 5, rel 0.1 * 100 = 10) = 10: 8 is within.
+  std::vector<GateRow> rows = CompareCells({ref}, {now}, {{"views", 5.0, 0.1}});
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_DOUBLE_EQ(rows[0].band, 10.0);
+  EXPECT_EQ(rows[0].verdict, "pass");
+  now.mean = 111.0;
+  EXPECT_EQ(CompareCells({ref}, {now}, {{"views", 5.0, 0.1}})[0].verdict, "FAIL");
+  EXPECT_EQ(CompareCells({ref}, {}, {{"views", 5.0, 0.1}})[0].verdict, "FAIL")
+      << "a reference cell the new run lacks fails";
+  EXPECT_THROW(CompareCells({ref}, {now}, {{"no_such_metric", 1.0, 0.0}}), InputError);
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 
 #include "core/config/csv_archive.h"
 #include "core/config/json_archive.h"
+#include "core/config/yaml_archive.h"
 #include "experiments/harness/commands/cli_options.h"
+#include "experiments/harness/format.h"
 #include "experiments/harness/report.h"
 
 // nbvsc report: an experiment's tables, statistics and figures.
@@ -17,6 +19,7 @@ namespace {
 const char* kReportHelp =
     "Usage: nbvsc report DIR [--out REPORT_DIR] [--paper FILE] [--no-figures]\n"
     "                    [--python EXE] [--readme-snippet]\n"
+    "       nbvsc report --compare REFERENCE DIR\n"
     "\n"
     "Reads a runner output folder (`nbvsc run`, complete or partial) and writes its report into\n"
     "REPORT_DIR (default DIR/report): report.md (the paper's claims checked, every table with\n"
@@ -33,19 +36,55 @@ const char* kReportHelp =
     "  --python EXE       the Python that draws the figures (default /usr/bin/python3, the\n"
     "                     Debian one with python3-matplotlib)\n"
     "  --figures-script F the drawing script (default scripts/report-figures.py)\n"
-    "  --readme-snippet   also print the README's results table\n";
+    "  --readme-snippet   also print the README's results table\n"
+    "  --compare REF      the regression gate: compare DIR (a runner output folder) with REF\n"
+    "                     (a report folder, or a runner output folder) cell by cell for every\n"
+    "                     metric that DIR's experiment file bands (its `gate:` list); prints\n"
+    "                     each reference, new value, band and verdict, writes nothing, and\n"
+    "                     exits 1 when one leaves its band (docs/report.md)\n";
+
+}  // namespace
+
+namespace {
+
+// The regression gate: DIR against REFERENCE, with DIR's experiment file's bands.
+int Compare(const std::string& reference, const std::string& dir, std::ostream& out) {
+  const std::string experiment = (std::filesystem::path(dir) / "experiment.yaml").string();
+  if (!std::filesystem::exists(experiment)) {
+    throw UsageError(dir + ": no experiment.yaml (--compare needs a runner output folder)");
+  }
+  const std::vector<GateBand> bands = config::LoadYamlFile<ExperimentConfig>(experiment).gate;
+  if (bands.empty()) throw UsageError(experiment + ": declares no gate bands (gate:)");
+  const std::vector<CellRow> current = MakeReport(LoadExperimentResults(dir), {}).cells;
+  const std::vector<GateRow> rows = CompareCells(LoadReferenceCells(reference), current, bands);
+  auto text = [](const std::optional<double>& v) { return v ? Fixed(*v, 3) : std::string("n/a"); };
+  int failed = 0;
+  out << "| metric | scenario | planner | reference | new | band | verdict |\n"
+      << "|---|---|---|---|---|---|---|\n";
+  for (const GateRow& r : rows) {
+    failed += r.verdict != "pass";
+    out << "| " << r.metric << " | " << r.scenario << " | " << r.planner
+        << (r.grid.empty() ? "" : " [" + r.grid + "]") << " | " << text(r.reference) << " | "
+        << text(r.value) << " | ±" << Fixed(r.band, 3) << " | " << r.verdict << " |\n";
+  }
+  out << rows.size() - failed << " of " << rows.size() << " within their bands; gate "
+      << (failed == 0 ? "passed" : "FAILED") << " (" << dir << " against " << reference << ")\n";
+  return failed == 0 ? 0 : 1;
+}
 
 }  // namespace
 
 int RunReport(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  const Options options = ParseOptions(args, 1, {"out", "paper", "python", "figures-script"},
-                                       {"no-figures", "readme-snippet"});
+  const Options options =
+      ParseOptions(args, 1, {"out", "paper", "python", "figures-script", "compare"},
+                   {"no-figures", "readme-snippet"});
   if (options.help) {
     out << kReportHelp;
     return 0;
   }
   if (options.positional.size() != 1) throw UsageError("expected one runner output folder");
   const std::string dir = options.positional[0];
+  if (options.Has("compare")) return Compare(options.values.at("compare"), dir, out);
   const std::string out_dir = options.Has("out") ? options.values.at("out")
                                                  : (std::filesystem::path(dir) / "report").string();
   const std::string paper_path =
