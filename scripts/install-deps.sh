@@ -12,8 +12,11 @@ packages=(
   # OMPL's CMake config links these three, but libompl-dev does not depend on them.
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   clang-format
-  # scripts/depth-figure.py (the pictures of docs/sensor.md).
+  # scripts/depth-figure.py (the pictures of docs/sensor.md) and the report's figures
+  # (scripts/report-figures.py).
   python3-matplotlib python3-numpy python3-pil
+  # Trials on several cores or hosts through GNU parallel (docs/runner.md; tested).
+  parallel
 )
 
 missing=()

@@ -233,5 +233,59 @@ TEST(RunnerTest, FolderOfADifferentExperimentIsRefusedUnlessForced) {
   EXPECT_EQ(config::LoadJsonFile<Manifest>(out + "/manifest.json").experiment, "b");
 }
 
+// `nbvsc run EXPERIMENT --emit parallel --out OUT` (the manifest and OUT/jobs.txt), then GNU
+// parallel over the job list with a joblog; `env` ("NAME=value") is set for the jobs. Returns
+// parallel's exit code (the number of failed jobs, up to 100).
+int RunThroughGnuParallel(const std::string& experiment, const std::string& out,
+                          const std::string& log, const std::string& env = "", bool emit = true) {
+  if (emit) {
+    const std::string command = std::string(NBVSC_BINARY) + " run " + experiment +
+                                " --emit parallel --out " + out + " > " + log + " 2>&1";
+    if (std::system(command.c_str()) != 0) return -1;
+  }
+  const std::string command = env + (env.empty() ? "" : " ") + "parallel --joblog " + out +
+                              "/joblog.txt --resume-failed -j 2 < " + out + "/jobs.txt >> " + log +
+                              " 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Lines of GNU parallel's joblog after its header.
+int JoblogEntries(const std::string& out) {
+  std::istringstream in(ReadText(out + "/joblog.txt"));
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) lines += !line.empty();
+  return lines - 1;
+}
+
+TEST(RunnerTest, TrialsRunThroughGnuParallelGiveTheRunnersResults) {
+  const std::string dir = testing::MakeTempDir("runner_parallel");
+  const std::string experiment = WriteTinyExperiment(dir);
+  ASSERT_EQ(RunToEnd(experiment, dir + "/builtin", 2, dir + "/builtin.log"), 0)
+      << ReadText(dir + "/builtin.log");
+  ASSERT_EQ(RunThroughGnuParallel(experiment, dir + "/parallel", dir + "/parallel.log"), 0)
+      << ReadText(dir + "/parallel.log");
+  EXPECT_EQ(JoblogEntries(dir + "/parallel"), 3) << "one job per trial";
+  ExpectSameResults(dir + "/builtin", dir + "/parallel");
+}
+
+TEST(RunnerTest, GnuParallelResumesOnlyTheFailedTrial) {
+  // The rvp trial fails at its first view; parallel --resume-failed then reruns that job alone
+  // (jobs.txt keeps the manifest's order, which is how parallel matches jobs).
+  const std::string dir = testing::MakeTempDir("runner_parallel_resume");
+  const std::string experiment = WriteTinyExperiment(dir);
+  const std::string out = dir + "/parallel";
+  EXPECT_EQ(RunThroughGnuParallel(experiment, out, dir + "/first.log",
+                                  "NBVSC_FAULT=throw:scenario1_rvp_s0:0"),
+            1)
+      << "one job failed: " << ReadText(dir + "/first.log");
+  EXPECT_EQ(JoblogEntries(out), 3);
+  EXPECT_EQ(RunThroughGnuParallel(experiment, out, dir + "/second.log", "", /*emit=*/false), 0)
+      << ReadText(dir + "/second.log");
+  EXPECT_EQ(JoblogEntries(out), 4) << "only the failed job ran again";
+  ASSERT_EQ(RunToEnd(experiment, dir + "/builtin", 2, dir + "/builtin.log"), 0);
+  ExpectSameResults(dir + "/builtin", out);
+}
+
 }  // namespace
 }  // namespace nbv::harness
