@@ -15,8 +15,9 @@ packages=(
   # scripts/depth-figure.py (the pictures of docs/sensor.md) and the report's figures
   # (scripts/report-figures.py).
   python3-matplotlib python3-numpy python3-pil
-  # Trials on several cores or hosts through GNU parallel (docs/runner.md; tested).
-  parallel
+  # Trials on several cores or hosts through GNU parallel, or on a Slurm cluster (docs/runner.md;
+  # the tests use GNU parallel, scripts/check-slurm.sh stands up a one-node cluster from these).
+  parallel munge slurmctld slurmd slurm-client
 )
 
 missing=()
