@@ -289,6 +289,42 @@ TEST(CliTest, RunRejectsABadJobCount) {
   EXPECT_EQ(run.err, "nbvsc run: --jobs expects a number from 1 to 1024, got 0\n");
 }
 
+TEST(CliTest, RunEmitsASlurmJobArrayAndAReportJobAfterIt) {
+  // The smoke experiment: 9 trials, so the array runs tasks 0 to 8, at most 4 at once.
+  const std::string out = testing::MakeTempDir("cli_run_slurm") + "/out";
+  const CliRun run =
+      Cli({"run", Repo("experiments/smoke.yaml"), "--emit", "slurm", "--out", out, "--partition",
+           "short", "--time", "00:05:00", "--mem", "1500M", "--max-parallel", "4"});
+  ASSERT_EQ(run.code, 0) << run.err;
+  const std::string trials = ReadText(out + "/slurm/trials.sh");
+  for (const char* line : {"#SBATCH --array=0-8%4\n", "#SBATCH --partition=short\n",
+                           "#SBATCH --time=00:05:00\n", "#SBATCH --mem=1500M\n",
+                           "#SBATCH --cpus-per-task=1\n", "--index \"$SLURM_ARRAY_TASK_ID\""}) {
+    EXPECT_NE(trials.find(line), std::string::npos) << line << " in\n" << trials;
+  }
+  EXPECT_NE(trials.find("/slurm/logs/trial_%a.out"), std::string::npos) << "per-task logs";
+  EXPECT_NE(ReadText(out + "/slurm/report.sh").find(" report '"), std::string::npos);
+  EXPECT_NE(ReadText(out + "/slurm/submit.sh").find("--dependency=afterok:"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(out + "/trials/scenario1_nbvsc_s0/summary.json"))
+      << "emitting runs no trial";
+}
+
+TEST(CliTest, RunEmitsOneGnuParallelJobPerTrialInManifestOrder) {
+  const std::string out = testing::MakeTempDir("cli_run_parallel") + "/out";
+  const CliRun run =
+      Cli({"run", Repo("experiments/smoke.yaml"), "--emit", "parallel", "--out", out});
+  ASSERT_EQ(run.code, 0) << run.err;
+  std::istringstream jobs(ReadText(out + "/jobs.txt"));
+  int index = 0;
+  for (std::string line; std::getline(jobs, line); ++index) {
+    EXPECT_NE(line.find(" run-trial --manifest '"), std::string::npos) << line;
+    EXPECT_NE(line.find(" --index " + std::to_string(index) + " --out '"), std::string::npos)
+        << line;
+  }
+  EXPECT_EQ(index, 9);
+  EXPECT_EQ(Cli({"run", Repo("experiments/smoke.yaml"), "--emit", "pbs", "--out", out}).code, 2);
+}
+
 TEST(CliTest, RunWithABadExperimentFileFailsBeforeAnyTrialNamingLineAndKey) {
   const std::string dir = testing::MakeTempDir("cli_run_bad");
   const std::string path = dir + "/bad.yaml";
