@@ -1,5 +1,7 @@
 #include "experiments/harness/experiment.h"
 
+#include <algorithm>
+
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -176,9 +178,10 @@ Manifest ExpandExperiment(const std::string& path) {
               "no such scenario file: " + scenario_paths.back());
     }
   }
-  const auto resolve = [&](size_t s, size_t p, size_t g, std::uint64_t seed) {
+  const auto resolve = [&](size_t s, size_t p, const std::vector<std::string>& point,
+                           std::uint64_t seed) {
     Overrides overrides = fixed;
-    for (const std::string& o : points[g]) overrides.push_back(SplitOverride(o));
+    for (const std::string& o : point) overrides.push_back(SplitOverride(o));
     try {
       return ResolveTrial(scenario_paths[s], experiment.planners[p], seed,
                           ExactText(experiment.budget_s), overrides);
@@ -214,7 +217,7 @@ Manifest ExpandExperiment(const std::string& path) {
   std::map<std::string, std::string> names;  // scenario name -> its file, to catch duplicates
   std::vector<std::string> scenario_names(scenario_paths.size());
   for (size_t s = 0; s < scenario_paths.size(); ++s) {
-    scenario_names[s] = resolve(s, 0, 0, seeds.front()).scenario.config.name;
+    scenario_names[s] = resolve(s, 0, points.front(), seeds.front()).scenario.config.name;
     const auto [it, inserted] = names.emplace(scenario_names[s], scenario_paths[s]);
     if (!inserted) {
       fail_at("scenarios[" + std::to_string(s) + "]", "scenario name '" + scenario_names[s] +
@@ -228,11 +231,27 @@ Manifest ExpandExperiment(const std::string& path) {
       fail_at("planners[" + std::to_string(p) + "]", "repeated planner");
     }
   }
+  for (size_t i = 0; i < experiment.grid_planners.size(); ++i) {
+    if (planners_seen.count(experiment.grid_planners[i]) == 0) {
+      fail_at("grid_planners[" + std::to_string(i) + "]",
+              "'" + experiment.grid_planners[i] + "' is not one of the experiment's planners");
+    }
+  }
+  // The grid points of a planner: all of them, or only the empty point for a planner the grid
+  // does not apply to (grid_planners).
+  const std::vector<std::vector<std::string>> no_grid = {{}};
+  const auto points_of = [&](size_t p) -> const std::vector<std::vector<std::string>>& {
+    const auto& only = experiment.grid_planners;
+    const bool applies =
+        only.empty() || std::find(only.begin(), only.end(), experiment.planners[p]) != only.end();
+    return applies ? points : no_grid;
+  };
 
   for (const std::uint64_t seed : seeds) {
     for (size_t s = 0; s < scenario_paths.size(); ++s) {
       for (size_t p = 0; p < experiment.planners.size(); ++p) {
-        for (size_t g = 0; g < points.size(); ++g) {
+        const std::vector<std::vector<std::string>>& planner_points = points_of(p);
+        for (const std::vector<std::string>& point : planner_points) {
           TrialSpec spec;
           spec.index = static_cast<int>(manifest.trials.size());
           spec.scenario = scenario_names[s];
@@ -241,13 +260,13 @@ Manifest ExpandExperiment(const std::string& path) {
           spec.seed = seed;
           spec.budget_s = experiment.budget_s;
           for (const std::string& o : experiment.overrides) spec.overrides.push_back(o);
-          for (const std::string& o : points[g]) {
+          for (const std::string& o : point) {
             spec.overrides.push_back(o);
             spec.grid.push_back(o);
           }
           spec.id = spec.scenario + "_" + spec.planner + "_s" + std::to_string(seed);
-          for (const std::string& o : points[g]) spec.id += "_" + SafeForPath(o);
-          spec.config_hash = resolve(s, p, g, seed).hash;
+          for (const std::string& o : point) spec.id += "_" + SafeForPath(o);
+          spec.config_hash = resolve(s, p, point, seed).hash;
           manifest.trials.push_back(std::move(spec));
         }
       }

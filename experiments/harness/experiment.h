@@ -87,6 +87,9 @@ struct ExperimentConfig {
   // Every combination of the axes' values is a variant (the first axis varies slowest); its
   // overrides come after `overrides`.
   std::vector<GridAxis> grid;
+  // The planners the grid applies to (all when empty); the others run once per scenario and
+  // seed, without grid overrides (e.g. RVP, which has no VpD, in a sweep of the VpD thresholds).
+  std::vector<std::string> grid_planners;
   // The regression gate's bands (experiments/ci.yaml); empty for other experiments.
   std::vector<GateBand> gate;
 
@@ -100,6 +103,7 @@ struct ExperimentConfig {
     a->Visit("budget_s", &budget_s, config::Range::Positive());
     a->Visit("overrides", &overrides);
     a->Visit("grid", &grid);
+    a->Visit("grid_planners", &grid_planners);
     a->Visit("gate", &gate);
     a->Require(!name.empty(), "name", "must not be empty");
     a->Require(!scenarios.empty(), "scenarios", "must list at least one scenario file");

@@ -116,6 +116,40 @@ TEST(ExperimentTest, GridIsTheProductOfItsAxesWithTheFirstAxisSlowest) {
   EXPECT_EQ(hashes.size(), 6u) << "every grid point is a different config";
 }
 
+TEST(ExperimentTest, AGridCanApplyToSomePlannersOnly) {
+  // RVP has no VpD: in a sweep of the VpD thresholds it runs once per seed, not per grid point.
+  const std::string path = WriteExperiment(
+      "grid_planners", "name: g\nscenarios: [" + Scenario1() +
+                           "]\nplanners: [rvp, rvp_vpd]\nseeds: [0, 1]\nbudget_s: 5\n"
+                           "grid:\n  - {key: planner.vpd.min_vpd, values: [0.05, 0.1, 0.2]}\n"
+                           "grid_planners: [rvp_vpd]\n");
+  const Manifest m = ExpandExperiment(path);
+  ASSERT_EQ(m.trials.size(), 8u) << "per seed: rvp once, rvp_vpd at 3 grid points";
+  EXPECT_EQ(m.trials[0].id, "scenario1_rvp_s0");
+  EXPECT_TRUE(m.trials[0].grid.empty());
+  EXPECT_TRUE(m.trials[0].overrides.empty()) << "no grid override for rvp";
+  EXPECT_EQ(m.trials[1].id, "scenario1_rvp_vpd_s0_planner.vpd.min_vpd=0.05");
+  EXPECT_EQ(m.trials[3].id, "scenario1_rvp_vpd_s0_planner.vpd.min_vpd=0.2");
+  EXPECT_EQ(m.trials[4].id, "scenario1_rvp_s1");
+}
+
+TEST(ExperimentTest, GridPlannersMustBePlannersOfTheExperiment) {
+  const std::string path = WriteExperiment(
+      "grid_planners_bad", "name: g\nscenarios: [" + Scenario1() +
+                               "]\nplanners: [rvp]\nseeds: [0]\n"
+                               "grid:\n  - {key: planner.vpd.min_vpd, values: [0.05]}\n"
+                               "grid_planners: [nbvsc]\n");
+  try {
+    ExpandExperiment(path);
+    FAIL() << "nbvsc is not among the planners";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "grid_planners[0]: 'nbvsc' is not one of the experiment's planners"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // The message of the InputError that expanding `body` throws.
 std::string ExpansionError(const std::string& body) {
   const std::string path = WriteExperiment("bad", body);
