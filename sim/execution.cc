@@ -38,7 +38,6 @@ struct TrajectoryExecutor::Impl {
   };
   struct PlantGroup {
     Eigen::AlignedBox3d box;  // bounds every collision geom's bounding sphere
-    std::vector<int> geoms;
     // The geoms in runs of kChunkSize along the box's longest axis.
     std::vector<Chunk> chunks;
   };
@@ -66,11 +65,11 @@ struct TrajectoryExecutor::Impl {
     double gap = std::numeric_limits<double>::infinity();
     for (const PlantGroup& plant : plants) {
       for (int r : robot_geoms) {
-        const double d = BoxDistance(plant.box, scene.GeomCenter(r)) - scene.GeomRadius(r);
-        gap = std::min(gap, d);
-        if (d > 0.0) continue;
         const Eigen::Vector3d center = scene.GeomCenter(r);
         const double radius = scene.GeomRadius(r);
+        const double d = BoxDistance(plant.box, center) - radius;
+        gap = std::min(gap, d);
+        if (d > 0.0) continue;
         for (const Chunk& chunk : plant.chunks) {
           // Every sphere of the chunk lies in its box, so one the robot geom's sphere does not
           // reach fails Touching's own bounding-sphere test (kept with a 1 um slack for
@@ -128,36 +127,37 @@ TrajectoryExecutor::TrajectoryExecutor(const World& world, const ExecutionConfig
     impl_->max_speed_mps += impl_->lever_arms[link.dof] * robot.velocity_limit(link.dof);
   }
 
-  std::map<int, Impl::PlantGroup> by_body;
+  // The geoms and the box around their bounding spheres.
+  const auto bound = [&](std::vector<int> geoms) {
+    Impl::Chunk chunk;
+    for (int g : geoms) {
+      const Eigen::Vector3d c = impl_->scene.GeomCenter(g);
+      const Eigen::Vector3d r = Eigen::Vector3d::Constant(m->geom_rbound[g]);
+      chunk.box.extend(c - r);
+      chunk.box.extend(c + r);
+    }
+    chunk.geoms = std::move(geoms);
+    return chunk;
+  };
+  std::map<int, std::vector<int>> geoms_of_body;
   for (int g = 0; g < m->ngeom; ++g) {
     if (!IsPlantLabel(labels[g])) continue;
     bool collidable = false;
     for (int r : impl_->robot_geoms) collidable = collidable || impl_->Collidable(r, g);
     if (!collidable) continue;  // the rendered leaf meshes
-    Impl::PlantGroup& plant = by_body[m->geom_bodyid[g]];
-    const Eigen::Vector3d c = impl_->scene.GeomCenter(g);
-    const Eigen::Vector3d r = Eigen::Vector3d::Constant(m->geom_rbound[g]);
-    plant.box.extend(c - r);
-    plant.box.extend(c + r);
-    plant.geoms.push_back(g);
+    geoms_of_body[m->geom_bodyid[g]].push_back(g);
   }
-  for (auto& [body, plant] : by_body) {
+  for (auto& [body, geoms] : geoms_of_body) {
+    Impl::PlantGroup plant;
+    plant.box = bound(geoms).box;
     int axis = 0;
     plant.box.sizes().maxCoeff(&axis);
-    std::vector<int> order = plant.geoms;
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    std::stable_sort(geoms.begin(), geoms.end(), [&](int a, int b) {
       return impl_->scene.GeomCenter(a)[axis] < impl_->scene.GeomCenter(b)[axis];
     });
-    for (size_t i = 0; i < order.size(); i += Impl::kChunkSize) {
-      Impl::Chunk& chunk = plant.chunks.emplace_back();
-      for (size_t k = i; k < std::min(order.size(), i + Impl::kChunkSize); ++k) {
-        const int g = order[k];
-        const Eigen::Vector3d c = impl_->scene.GeomCenter(g);
-        const Eigen::Vector3d r = Eigen::Vector3d::Constant(m->geom_rbound[g]);
-        chunk.box.extend(c - r);
-        chunk.box.extend(c + r);
-        chunk.geoms.push_back(g);
-      }
+    for (size_t i = 0; i < geoms.size(); i += Impl::kChunkSize) {
+      const size_t end = std::min(geoms.size(), i + Impl::kChunkSize);
+      plant.chunks.push_back(bound(std::vector<int>(geoms.begin() + i, geoms.begin() + end)));
     }
     impl_->plants.push_back(std::move(plant));
   }
