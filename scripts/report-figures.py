@@ -212,6 +212,13 @@ def panel_width(n_panels):
     return ONE_COLUMN_IN if n_panels <= 2 else TWO_COLUMN_IN
 
 
+def panel_row(n_panels, height_in):
+    """One row of panels (one per scenario) sharing their y axis."""
+    return plt.subplots(
+        1, n_panels, figsize=(panel_width(n_panels), height_in), squeeze=False, sharey="row"
+    )
+
+
 def draw_curves(report_dir, footer, written):
     path = os.path.join(report_dir, "curves.csv")
     rows = read_csv(path, ["scenario", "planner", "metric", "t_s", "n", "mean", "se"])
@@ -298,13 +305,7 @@ def draw_planning_time(report_dir, footer, written):
         return
     paper = paper_planning_means(report_dir)
     scenarios = sorted({r["scenario"] for r in rows})
-    fig, axes = plt.subplots(
-        1,
-        len(scenarios),
-        figsize=(panel_width(len(scenarios)), 2.4),
-        squeeze=False,
-        sharey="row",
-    )
+    fig, axes = panel_row(len(scenarios), 2.4)
     any_paper = False
     for column, scenario in enumerate(scenarios):
         ax = axes[0][column]
@@ -388,13 +389,7 @@ def draw_fruit_accuracy(report_dir, footer, written):
     low, high = -100.0, 100.0
     rng = np.random.default_rng(0)
     scenarios = sorted({r["scenario"] for r in rows})
-    fig, axes = plt.subplots(
-        1,
-        len(scenarios),
-        figsize=(panel_width(len(scenarios)), 2.6),
-        squeeze=False,
-        sharey="row",
-    )
+    fig, axes = panel_row(len(scenarios), 2.6)
     clipped = set()
     for column, scenario in enumerate(scenarios):
         ax = axes[0][column]

@@ -258,15 +258,10 @@ std::vector<TestRow> MakeTests(const Cells& cells) {
           const metrics::Alternative alternative = metric.better == Better::kHigher
                                                        ? metrics::Alternative::kGreater
                                                        : metrics::Alternative::kLess;
-          std::vector<double> x, y;
-          for (double v : Values(ref->second, metric.name)) {
-            if (std::isfinite(v)) x.push_back(v);
-          }
-          for (double v : Values(other->second, metric.name)) {
-            if (std::isfinite(v)) y.push_back(v);
-          }
-          if (x.empty() || y.empty()) continue;
-          const metrics::MannWhitneyResult mw = metrics::MannWhitney(x, y, alternative);
+          // Trials without a value (NaN) are left out by the test itself.
+          const metrics::MannWhitneyResult mw = metrics::MannWhitney(
+              Values(ref->second, metric.name), Values(other->second, metric.name), alternative);
+          if (!mw.valid) continue;
           TestRow row;
           row.metric = metric.name;
           row.scenario = scenario;
@@ -299,7 +294,6 @@ struct Lookup {
   std::map<std::tuple<std::string, CellId>, CellRow> cells;
   std::map<CellId, FruitCellRow> fruit_cells;
   std::map<std::tuple<std::string, std::string, std::string, std::string>, TestRow> tests;
-  std::map<std::tuple<std::string, std::string, std::string>, PaperValue> paper;
 
   const CellRow* Cell(const std::string& metric, const CellId& id) const {
     const auto it = cells.find({metric, id});
@@ -309,11 +303,6 @@ struct Lookup {
                       const std::string& grid, const std::string& baseline) const {
     const auto it = tests.find({metric, scenario, grid, baseline});
     return it == tests.end() ? nullptr : &it->second;
-  }
-  const PaperValue* Paper(const std::string& metric, const std::string& scenario,
-                          const std::string& planner) const {
-    const auto it = paper.find({metric, scenario, planner});
-    return it == paper.end() ? nullptr : &it->second;
   }
 };
 
@@ -357,6 +346,12 @@ CellText FormatCell(const Lookup& lookup, const Cells& cells, const MetricDef& m
   const double best = BestMean(lookup, cells, metric, id.scenario);
   text.bold = std::round(*row->mean * std::pow(10.0, metric.decimals)) == best;
   return text;
+}
+
+// "mean ± se" in Markdown, the mean in bold when it is the best; "n/a" without a value.
+std::string MarkdownValue(const CellText& c) {
+  if (!c.present) return "n/a";
+  return (c.bold ? "**" + c.value + "**" : c.value) + " ± " + c.se;
 }
 
 // Text for LaTeX: its special characters escaped, >= and ± as math.
@@ -421,8 +416,7 @@ void MetricTable(const Lookup& lookup, const Cells& cells, const MetricDef& metr
           t << " & n/a";
           continue;
         }
-        m << " " << (c.bold ? "**" + c.value + "**" : c.value) << " ± " << c.se << " (" << c.n
-          << ") |";
+        m << " " << MarkdownValue(c) << " (" << c.n << ") |";
         t << " & $" << (c.bold ? "\\mathbf{" + c.value + "}" : c.value) << " \\pm " << c.se << "$";
       }
       m << "\n";
@@ -545,9 +539,7 @@ void FScoreTable(const Lookup& lookup, const Cells& cells, std::string* md, std:
           const CellText c =
               FormatCell(lookup, cells, ReportMetric("f_score_" + std::to_string(k) + "mm"),
                          {scenario, planner, grid});
-          m << " "
-            << (c.present ? (c.bold ? "**" + c.value + "**" : c.value) + " ± " + c.se : "n/a")
-            << " |";
+          m << " " << MarkdownValue(c) << " |";
           t << " & " << (c.present ? (c.bold ? "\\textbf{" + c.value + "}" : c.value) : "n/a");
         }
         m << "\n";
@@ -621,6 +613,14 @@ std::optional<double> MeanOf(const Lookup& lookup, const std::string& metric,
   return row == nullptr ? std::nullopt : row->mean;
 }
 
+// "a vs b" at `decimals`, "n/a" for a missing value.
+std::string Versus(const std::optional<double>& a, const std::optional<double>& b, int decimals) {
+  const auto text = [&](const std::optional<double>& v) {
+    return v ? Fixed(*v, decimals) : std::string("n/a");
+  };
+  return text(a) + " vs " + text(b);
+}
+
 std::vector<FindingRow> MakeFindings(const Lookup& lookup, const Cells& cells) {
   std::vector<FindingRow> findings;
   const bool has_all =
@@ -628,10 +628,6 @@ std::vector<FindingRow> MakeFindings(const Lookup& lookup, const Cells& cells) {
       std::find(cells.planners.begin(), cells.planners.end(), "rvp") != cells.planners.end() &&
       std::find(cells.planners.begin(), cells.planners.end(), "rvp_vpd") != cells.planners.end();
   const std::vector<std::string>& scenarios = cells.scenarios;
-  auto not_testable = [&](const std::string& claim, const std::string& test) {
-    findings.push_back(
-        {claim, test, "the experiment lacks a planner or has grid points", "not testable"});
-  };
   auto add = [&](const std::string& claim, const std::string& test, const std::string& evidence,
                  bool ok) {
     findings.push_back({claim, test, evidence, ok ? "reproduced" : "not reproduced"});
@@ -647,13 +643,16 @@ std::vector<FindingRow> MakeFindings(const Lookup& lookup, const Cells& cells) {
       const TestRow* t = lookup.Test(metric, s, "", baseline);
       const std::optional<double> a = MeanOf(lookup, metric, s, "nbvsc");
       const std::optional<double> b = MeanOf(lookup, metric, s, baseline);
-      const int decimals = ReportMetric(metric).decimals;
       *evidence += (evidence->empty() ? "" : "; ") + scenario_short(s) + ": " +
-                   (a ? Fixed(*a, decimals) : "n/a") + " vs " + (b ? Fixed(*b, decimals) : "n/a") +
-                   ", p = " + (t ? Sci(t->p) : "n/a");
+                   Versus(a, b, ReportMetric(metric).decimals) + ", p = " + (t ? Sci(t->p) : "n/a");
       ok = ok && t != nullptr && t->significant;
     }
     return ok;
+  };
+  // The detected fruits of a cell's trials (none for a cell the experiment lacks).
+  auto detected = [&](const std::string& scenario, const std::string& planner) {
+    const auto it = cells.complete.find({scenario, planner, ""});
+    return it == cells.complete.end() ? std::vector<double>{} : Values(it->second, "detected");
   };
   std::vector<std::string> s23;
   for (const std::string& s : scenarios) {
@@ -670,7 +669,10 @@ std::vector<FindingRow> MakeFindings(const Lookup& lookup, const Cells& cells) {
       "than RVP in every scenario",
       "NBV-SC detects a similar or higher number of fruits than both baselines in every scenario"};
   if (!has_all || cells.grids.size() != 1 || !cells.grids[0].empty()) {
-    for (const std::string& c : claims) not_testable(c, "");
+    for (const std::string& c : claims) {
+      findings.push_back(
+          {c, "", "the experiment lacks a planner or has grid points", "not testable"});
+    }
     return findings;
   }
   {
@@ -685,8 +687,8 @@ std::vector<FindingRow> MakeFindings(const Lookup& lookup, const Cells& cells) {
       const auto a = MeanOf(lookup, "volume_accuracy_fitted", s, "nbvsc");
       const auto b = MeanOf(lookup, "volume_accuracy_fitted", s, "rvp_vpd");
       const TestRow* t = lookup.Test("volume_accuracy_fitted", s, "", "rvp_vpd");
-      e += (e.empty() ? "" : "; ") + scenario_short(s) + ": " + (a ? Fixed(*a, 1) : "n/a") +
-           " vs " + (b ? Fixed(*b, 1) : "n/a") + ", p = " + (t ? Sci(t->p) : "n/a");
+      e += (e.empty() ? "" : "; ") + scenario_short(s) + ": " + Versus(a, b, 1) +
+           ", p = " + (t ? Sci(t->p) : "n/a");
       ok = ok && a && b && *a > *b;
     }
     add(claims[1], "higher mean in each scenario (the paper claims no significance here)", e, ok);
@@ -728,15 +730,13 @@ std::vector<FindingRow> MakeFindings(const Lookup& lookup, const Cells& cells) {
     for (const std::string& s : s23) {
       const auto a = MeanOf(lookup, "planning_time", s, "rvp_vpd");
       const auto b = MeanOf(lookup, "planning_time", s, "rvp");
-      e += (e.empty() ? "" : "; ") + scenario_short(s) + " planning " + (a ? Fixed(*a, 3) : "n/a") +
-           " vs " + (b ? Fixed(*b, 3) : "n/a") + " s";
+      e += (e.empty() ? "" : "; ") + scenario_short(s) + " planning " + Versus(a, b, 3) + " s";
       ok = ok && a && b && *a < *b;
     }
     for (const std::string& s : scenarios) {
       const auto a = MeanOf(lookup, "volume_accuracy_fitted", s, "rvp_vpd");
       const auto b = MeanOf(lookup, "volume_accuracy_fitted", s, "rvp");
-      e += "; " + scenario_short(s) + " accuracy " + (a ? Fixed(*a, 1) : "n/a") + " vs " +
-           (b ? Fixed(*b, 1) : "n/a") + " %";
+      e += "; " + scenario_short(s) + " accuracy " + Versus(a, b, 1) + " %";
       ok = ok && a && b && *a > *b;
     }
     add(claims[5], "RVP+VPD's means: planning time below RVP's (S2, S3), accuracy above (all)", e,
@@ -748,18 +748,10 @@ std::vector<FindingRow> MakeFindings(const Lookup& lookup, const Cells& cells) {
     for (const std::string& s : scenarios) {
       for (const std::string b : {"rvp", "rvp_vpd"}) {
         // "Not fewer": NBV-SC is not significantly below the baseline (one-sided, p >= 0.05).
-        std::vector<double> x, y;
-        for (const auto& [id, trials] : cells.complete) {
-          if (id.scenario != s || !id.grid.empty()) continue;
-          if (id.planner == "nbvsc") x = Values(trials, "detected");
-          if (id.planner == b) y = Values(trials, "detected");
-        }
         const metrics::MannWhitneyResult fewer =
-            metrics::MannWhitney(x, y, metrics::Alternative::kLess);
-        const auto ma = MeanOf(lookup, "detected", s, "nbvsc");
-        const auto mb = MeanOf(lookup, "detected", s, b);
+            metrics::MannWhitney(detected(s, "nbvsc"), detected(s, b), metrics::Alternative::kLess);
         e += (e.empty() ? "" : "; ") + scenario_short(s) + " vs " + PlannerName(b) + ": " +
-             (ma ? Fixed(*ma, 1) : "n/a") + " vs " + (mb ? Fixed(*mb, 1) : "n/a") +
+             Versus(MeanOf(lookup, "detected", s, "nbvsc"), MeanOf(lookup, "detected", s, b), 1) +
              ", p(fewer) = " + Sci(fewer.p_value);
         ok = ok && fewer.valid && fewer.p_value >= kAlpha;
       }
@@ -863,9 +855,7 @@ std::string ReadmeSnippet(const Lookup& lookup, const Cells& cells, const Meta& 
         for (const auto& c : columns) {
           const CellText t =
               FormatCell(lookup, cells, ReportMetric(c.first), {scenario, planner, grid});
-          m << " "
-            << (t.present ? (t.bold ? "**" + t.value + "**" : t.value) + " ± " + t.se : "n/a")
-            << " |";
+          m << " " << MarkdownValue(t) << " |";
         }
         m << "\n";
       }
@@ -882,39 +872,42 @@ std::string ReadmeSnippet(const Lookup& lookup, const Cells& cells, const Meta& 
 // --- Public ---
 
 const std::vector<MetricDef>& ReportMetrics() {
-  static const std::vector<MetricDef> metrics = {
-      {"volume_accuracy_fitted", "Volume accuracy (fitted ground truth)", "%", Better::kHigher, 1},
-      {"volume_accuracy_mesh", "Volume accuracy (mesh ground truth)", "%", Better::kHigher, 1},
-      {"share_at_80_fitted", "Detected fruits at >= 80 % volume accuracy", "%", Better::kHigher, 1},
-      {"chamfer_r2t", "Chamfer distance, reconstruction to truth", "mm", Better::kLower, 2},
-      {"chamfer_t2r", "Chamfer distance, truth to reconstruction", "mm", Better::kLower, 2},
-      {"chamfer_mean", "Chamfer distance, mean of both directions", "mm", Better::kLower, 2},
-      {"center_error", "Centre error of detected fruits", "mm", Better::kLower, 1},
-      {"detected", "Detected fruits", "", Better::kHigher, 1},
-      {"detected_pct", "Detected fruits, share of the scenario's", "%", Better::kHigher, 1},
-      {"planning_time", "Viewpoint planning time per iteration", "s", Better::kLower, 3},
-      {"targeted_planning_time", "Planning time per targeted iteration (NBV-SC)", "s",
-       Better::kNone, 3},
-      {"accuracy_area", "Volume accuracy averaged over the plan length", "%", Better::kHigher, 1},
-      {"detected_area", "Detected fruits averaged over the plan length", "", Better::kHigher, 1},
-      {"f_score_1mm", "Surface F-score at 1 mm", "%", Better::kHigher, 1},
-      {"f_score_2mm", "Surface F-score at 2 mm", "%", Better::kHigher, 1},
-      {"f_score_3mm", "Surface F-score at 3 mm", "%", Better::kHigher, 1},
-      {"f_score_4mm", "Surface F-score at 4 mm", "%", Better::kHigher, 1},
-      {"f_score_5mm", "Surface F-score at 5 mm", "%", Better::kHigher, 1},
-      {"f_score_6mm", "Surface F-score at 6 mm", "%", Better::kHigher, 1},
-      {"f_score_7mm", "Surface F-score at 7 mm", "%", Better::kHigher, 1},
-      {"f_score_8mm", "Surface F-score at 8 mm", "%", Better::kHigher, 1},
-      {"f_score_9mm", "Surface F-score at 9 mm", "%", Better::kHigher, 1},
-      {"f_score_10mm", "Surface F-score at 10 mm", "%", Better::kHigher, 1},
-      {"precision_5mm", "Surface precision at 5 mm", "%", Better::kHigher, 1},
-      {"recall_5mm", "Surface recall at 5 mm", "%", Better::kHigher, 1},
-      {"joint_travel", "Joint-space path length, revolute joints", "rad", Better::kNone, 1},
-      {"prismatic_travel", "Joint-space path length, prismatic joints", "m", Better::kNone, 2},
-      {"views", "Views", "", Better::kNone, 1},
-      {"plan_length", "Plan length used", "s", Better::kNone, 1},
-      {"contacts", "Robot-plant contact events", "", Better::kNone, 1},
-  };
+  static const std::vector<MetricDef> metrics = [] {
+    std::vector<MetricDef> m = {
+        {"volume_accuracy_fitted", "Volume accuracy (fitted ground truth)", "%", Better::kHigher,
+         1},
+        {"volume_accuracy_mesh", "Volume accuracy (mesh ground truth)", "%", Better::kHigher, 1},
+        {"share_at_80_fitted", "Detected fruits at >= 80 % volume accuracy", "%", Better::kHigher,
+         1},
+        {"chamfer_r2t", "Chamfer distance, reconstruction to truth", "mm", Better::kLower, 2},
+        {"chamfer_t2r", "Chamfer distance, truth to reconstruction", "mm", Better::kLower, 2},
+        {"chamfer_mean", "Chamfer distance, mean of both directions", "mm", Better::kLower, 2},
+        {"center_error", "Centre error of detected fruits", "mm", Better::kLower, 1},
+        {"detected", "Detected fruits", "", Better::kHigher, 1},
+        {"detected_pct", "Detected fruits, share of the scenario's", "%", Better::kHigher, 1},
+        {"planning_time", "Viewpoint planning time per iteration", "s", Better::kLower, 3},
+        {"targeted_planning_time", "Planning time per targeted iteration (NBV-SC)", "s",
+         Better::kNone, 3},
+        {"accuracy_area", "Volume accuracy averaged over the plan length", "%", Better::kHigher, 1},
+        {"detected_area", "Detected fruits averaged over the plan length", "", Better::kHigher, 1},
+        {"precision_5mm", "Surface precision at 5 mm", "%", Better::kHigher, 1},
+        {"recall_5mm", "Surface recall at 5 mm", "%", Better::kHigher, 1},
+        {"joint_travel", "Joint-space path length, revolute joints", "rad", Better::kNone, 1},
+        {"prismatic_travel", "Joint-space path length, prismatic joints", "m", Better::kNone, 2},
+        {"views", "Views", "", Better::kNone, 1},
+        {"plan_length", "Plan length used", "s", Better::kNone, 1},
+        {"contacts", "Robot-plant contact events", "", Better::kNone, 1},
+    };
+    // The F-score at every threshold (FScoreThresholdsMm: 1 to 10 mm), before precision_5mm.
+    auto at = std::find_if(m.begin(), m.end(),
+                           [](const MetricDef& d) { return d.name == "precision_5mm"; });
+    for (int k = 1; k <= 10; ++k, ++at) {
+      const std::string mm = std::to_string(k) + "mm";
+      at = m.insert(at, {"f_score_" + mm, "Surface F-score at " + std::to_string(k) + " mm", "%",
+                         Better::kHigher, 1});
+    }
+    return m;
+  }();
   return metrics;
 }
 
@@ -1084,7 +1077,6 @@ Report MakeReport(const ExperimentResults& results, const std::vector<PaperValue
     lookup.tests[{t.metric, t.scenario, t.grid, t.baseline}] = t;
   }
   report.paper = paper;
-  for (const PaperValue& v : paper) lookup.paper[{v.metric, v.scenario, v.planner}] = v;
 
   // Warnings: a partial experiment.
   std::set<int> sizes;
