@@ -9,6 +9,7 @@
 
 #include "core/config/csv_archive.h"
 #include "core/config/json_archive.h"
+#include "experiments/harness/commands/cli_options.h"
 #include "experiments/harness/experiment.h"
 #include "experiments/harness/image_io.h"
 #include "experiments/harness/ply_io.h"
@@ -287,6 +288,12 @@ TEST(CliTest, RunRejectsABadJobCount) {
                           testing::MakeTempDir("cli_run_jobs") + "/out", "-j", "0"});
   EXPECT_EQ(run.code, 2);
   EXPECT_EQ(run.err, "nbvsc run: --jobs expects a number from 1 to 1024, got 0\n");
+}
+
+TEST(CliTest, ShellQuoteMakesOneWordOfAnyPath) {
+  EXPECT_EQ(cli::ShellQuote("/a b/c"), "'/a b/c'");
+  EXPECT_EQ(cli::ShellQuote("it's"), "'it'\\''s'") << "a quote closes, is escaped, reopens";
+  EXPECT_EQ(cli::ShellQuote(""), "''");
 }
 
 TEST(CliTest, RunEmitsASlurmJobArrayAndAReportJobAfterIt) {

@@ -104,6 +104,12 @@ void NoPositional(const Options& options) {
     throw UsageError("unexpected argument '" + options.positional[0] + "'");
 }
 
+std::string ShellQuote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
 void CreateOutputDir(const std::string& dir) {
   std::error_code error;
   std::filesystem::create_directories(dir, error);

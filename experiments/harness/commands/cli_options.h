@@ -50,6 +50,8 @@ Eigen::VectorXd ParseJoints(const std::string& text, const sim::World& world,
                             const std::string& option = "--joints");
 // Creates the output folder (and its parents); a failure names it.
 void CreateOutputDir(const std::string& dir);
+// `text` as one single-quoted shell word (for the commands and scripts the CLI writes or runs).
+std::string ShellQuote(const std::string& text);
 
 // The commands; each returns the process exit code (see RunCli).
 int RunRender(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);

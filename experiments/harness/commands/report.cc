@@ -112,14 +112,9 @@ int RunReport(const std::vector<std::string>& args, std::ostream& out, std::ostr
                      ": the figure script is not there (run from the repository root, "
                      "or pass --figures-script or --no-figures)");
   }
-  // The paths are the user's own arguments; quote them for the shell.
-  auto quote = [](const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-  };
-  const int status =
-      std::system((quote(python) + " " + quote(script) + " " + quote(out_dir)).c_str());
+  // The paths are the user's own arguments: one shell word each.
+  const int status = std::system(
+      (ShellQuote(python) + " " + ShellQuote(script) + " " + ShellQuote(out_dir)).c_str());
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     err << "nbvsc report: the figures failed (" << python << " " << script
         << "); the tables and CSV files are written\n";

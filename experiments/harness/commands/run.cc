@@ -45,13 +45,6 @@ const char* kRunHelp =
     "                    Slurm limits of each trial task (defaults: the cluster's partition,\n"
     "                    00:30:00, 2G, 16 tasks at once)\n";
 
-// A path as a single-quoted shell word.
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 void WriteExecutable(const std::filesystem::path& path, const std::string& text) {
   WriteTextFile(path.string(), text);
   std::filesystem::permissions(path,
@@ -72,12 +65,13 @@ void EmitJobs(const std::string& how, const std::string& out_dir, const Options&
   const std::string cwd = fs::current_path().string();
   const std::string nbvsc = fs::read_symlink("/proc/self/exe").string();
   const size_t n = manifest.trials.size();
-  const std::string run_trial = Quote(nbvsc) + " run-trial --manifest " + Quote(manifest_path);
+  const std::string run_trial =
+      ShellQuote(nbvsc) + " run-trial --manifest " + ShellQuote(manifest_path);
   if (how == "parallel") {
     std::string jobs;
     for (size_t i = 0; i < n; ++i) {
-      jobs += "cd " + Quote(cwd) + " && " + run_trial + " --index " + std::to_string(i) +
-              " --out " + Quote(dir.string()) + "\n";
+      jobs += "cd " + ShellQuote(cwd) + " && " + run_trial + " --index " + std::to_string(i) +
+              " --out " + ShellQuote(dir.string()) + "\n";
     }
     WriteTextFile((dir / "jobs.txt").string(), jobs);
     out << "wrote " << (dir / "jobs.txt").string() << ": " << n
@@ -102,23 +96,24 @@ void EmitJobs(const std::string& how, const std::string& out_dir, const Options&
           "\n#SBATCH --time=" + option("time", "00:30:00") +
           "\n#SBATCH --output=" + (slurm / "logs" / "trial_%a.out").string() +
           "\n#SBATCH --error=" + (slurm / "logs" / "trial_%a.err").string() +
-          "\n# One trial of the manifest per array task (docs/runner.md).\ncd " + Quote(cwd) +
-          "\nexec " + run_trial + " --index \"$SLURM_ARRAY_TASK_ID\" --out " + Quote(dir.string()) +
-          "\n");
+          "\n# One trial of the manifest per array task (docs/runner.md).\ncd " + ShellQuote(cwd) +
+          "\nexec " + run_trial + " --index \"$SLURM_ARRAY_TASK_ID\" --out " +
+          ShellQuote(dir.string()) + "\n");
   WriteExecutable(slurm / "report.sh",
                   header + "#SBATCH --job-name=nbvsc-" + manifest.experiment +
                       "-report\n#SBATCH --cpus-per-task=1\n#SBATCH --ntasks=1\n#SBATCH --mem=" +
                       option("mem", "2G") + "\n#SBATCH --time=00:10:00\n#SBATCH --output=" +
                       (slurm / "logs" / "report.out").string() +
                       "\n#SBATCH --error=" + (slurm / "logs" / "report.err").string() +
-                      "\n# Runs after every trial task succeeded (afterok).\ncd " + Quote(cwd) +
-                      "\nexec " + Quote(nbvsc) + " report " + Quote(dir.string()) + "\n");
+                      "\n# Runs after every trial task succeeded (afterok).\ncd " +
+                      ShellQuote(cwd) + "\nexec " + ShellQuote(nbvsc) + " report " +
+                      ShellQuote(dir.string()) + "\n");
   WriteExecutable(slurm / "submit.sh",
                   "#!/bin/bash\n# Submits the trials' job array and the report job after it; "
                   "prints both job ids.\nset -euo pipefail\narray=$(sbatch --parsable " +
-                      Quote((slurm / "trials.sh").string()) +
+                      ShellQuote((slurm / "trials.sh").string()) +
                       ")\nreport=$(sbatch --parsable --dependency=afterok:\"${array%%;*}\" " +
-                      Quote((slurm / "report.sh").string()) +
+                      ShellQuote((slurm / "report.sh").string()) +
                       ")\necho \"trials: job ${array%%;*}, report: job ${report%%;*}\"\n");
   out << "wrote " << slurm.string() << "/{trials.sh,report.sh,submit.sh}: " << n
       << " trials; submit with\n  bash " << (slurm / "submit.sh").string() << "\n";
