@@ -98,6 +98,14 @@ TEST_P(ScenarioLayoutTest, EveryFruitOfTheReferenceLayoutIsThere) {
     EXPECT_LT(nearest, 1.5e-3) << "layout row " << i << " of scenario " << scenario << " at "
                                << layout[i].transpose();
   }
+  // And the other way: no fruit of the world is missing from the layout (with the counts equal,
+  // the matching is one to one).
+  for (const auto* fruit : world->fruits()) {
+    double nearest = 1e9;
+    for (const Eigen::Vector3d& c : layout)
+      nearest = std::min(nearest, (fruit->center_W - c).norm());
+    EXPECT_LT(nearest, 1.5e-3) << "fruit " << fruit->id << " of scenario " << scenario;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperScenarios, ScenarioLayoutTest, ::testing::Values(1, 2, 3),
