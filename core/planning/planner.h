@@ -41,6 +41,8 @@ struct PlanningOutput {
   std::vector<Viewpoint> ranked;  // best utility first; empty when nothing qualifies
   int sampled = 0;                // candidates drawn by the samplers of this iteration
   int kept = 0;                   // candidates that passed every filter (before the threshold)
+  int vpd_checked = 0;            // candidates the VpD filter was applied to (0 without VpD)
+  int vpd_dropped = 0;            // of those, the ones it dropped (VpD below vpd.min_vpd)
   std::string note;               // why the list is what it is, for logs
 };
 

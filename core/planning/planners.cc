@@ -48,6 +48,7 @@ struct ScoredList {
   size_t num_targets = 0;
   int drawn = 0;
   int rejected_by_sampler = 0;
+  int checked_by_vpd = 0;
   int rejected_by_vpd = 0;
   int unreachable = 0;
 };
@@ -67,6 +68,7 @@ ScoredList FilterAndScore(const SampleSet& set, const PlanningInput& input, cons
     Viewpoint vp = set.viewpoints[i];
     vp.vpd = 1.0;
     if (vpd != nullptr) {
+      ++list.checked_by_vpd;
       vp.vpd = MinDissimilarity(vp, input.past, *vpd);
       if (vp.vpd < vpd->min_vpd) {
         ++list.rejected_by_vpd;
@@ -98,6 +100,8 @@ std::string Describe(const char* name, const ScoredList& list) {
 void Count(const ScoredList& list, PlanningOutput* out) {
   out->sampled += list.drawn;
   out->kept += static_cast<int>(list.candidates.size());
+  out->vpd_checked += list.checked_by_vpd;
+  out->vpd_dropped += list.rejected_by_vpd;
 }
 
 // Exploration contours (both planners' exploration list), scored with the multi-ray gain or,

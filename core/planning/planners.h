@@ -32,9 +32,10 @@ namespace nbv::planning {
 // An empty final list gives branch kNone. input.map and input.reachable must be set
 // (NBV_CHECK); input.shapes may be null (no shapes).
 //
-// PlanningOutput.sampled and .kept count over every list evaluated in the call (the samplers'
-// draws, and the candidates that passed every filter before any utility threshold); .note says
-// per list what happened.
+// PlanningOutput.sampled, .kept, .vpd_checked and .vpd_dropped count over every list evaluated
+// in the call (the samplers' draws; the candidates that passed every filter before any utility
+// threshold; the candidates VpD was computed for, and those it dropped); .note says per list what
+// happened.
 std::unique_ptr<ViewpointPlanner> MakePlanner(const PlannerConfig& config);
 
 }  // namespace nbv::planning

@@ -29,8 +29,12 @@ struct ViewRecord {
   std::string branch = "home";  // targeted / exploration / roi / home
   int sampled = 0;              // candidates the planner drew in the iteration that chose it
   int kept = 0;                 // of those, the ones that passed every filter
-  int attempts = 0;             // candidates tried with the motion planner
-  double x_m = 0.0;             // camera position in the world
+  // Of the candidates of that iteration that reached the VpD filter (RVP+VPD and NBV-SC; absent
+  // for RVP and the home view), and of those, the ones it dropped.
+  std::optional<double> vpd_checked;
+  std::optional<double> vpd_dropped;
+  int attempts = 0;  // candidates tried with the motion planner
+  double x_m = 0.0;  // camera position in the world
   double y_m = 0.0;
   double z_m = 0.0;
   // Targeted (NBV-SC) views: the id of the shape whose missing surface the view was aimed at and
@@ -79,6 +83,8 @@ struct ViewRecord {
     a->Visit("branch", &branch);
     a->Visit("sampled", &sampled);
     a->Visit("kept", &kept);
+    a->Visit("vpd_checked", &vpd_checked);
+    a->Visit("vpd_dropped", &vpd_dropped);
     a->Visit("attempts", &attempts);
     a->Visit("x_m", &x_m);
     a->Visit("y_m", &y_m);

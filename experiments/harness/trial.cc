@@ -290,6 +290,10 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
         pending.branch = planning::BranchName(plan.branch);
         pending.sampled = plan.sampled;
         pending.kept = plan.kept;
+        if (config.planner.type != planning::PlannerType::kRvp) {
+          pending.vpd_checked = plan.vpd_checked;
+          pending.vpd_dropped = plan.vpd_dropped;
+        }
         pending.attempts = attempts;
         pending.contacts = executed.contact_events;
         const std::vector<Eigen::VectorXd>& waypoints = move.trajectory.waypoints();

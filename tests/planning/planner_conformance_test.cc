@@ -272,6 +272,26 @@ TEST_P(PlannerConformanceTest, VpdDropsACandidateIdenticalToAPastView) {
   }
 }
 
+TEST_P(PlannerConformanceTest, VpdCountsWhatItCheckedAndDropped) {
+  PlanningInput input = SceneInput(SyntheticScene());
+  const PlanningOutput first = Plan(input, 5);
+  ASSERT_FALSE(first.ranked.empty()) << first.note;
+  EXPECT_EQ(first.vpd_dropped, 0) << "without past views VpD is 1 for every candidate";
+  input.past = {first.ranked.front()};
+  const PlanningOutput again = Plan(input, 5);
+  if (!UsesVpd(GetParam())) {
+    EXPECT_EQ(again.vpd_checked, 0) << "plain RVP applies no VpD";
+    EXPECT_EQ(again.vpd_dropped, 0);
+    return;
+  }
+  // The same draws reach the filter (NBV-SC may evaluate its exploration list on top).
+  EXPECT_GE(again.vpd_checked, first.vpd_checked) << again.note;
+  EXPECT_LE(again.vpd_checked, again.sampled) << again.note;
+  EXPECT_GE(again.vpd_dropped, 1) << "the repeated best view is dropped: " << again.note;
+  // Every candidate either was dropped by VpD or went on to reachability and the gain.
+  EXPECT_GE(again.vpd_checked - again.vpd_dropped, again.kept) << again.note;
+}
+
 TEST_P(PlannerConformanceTest, EmptyMapWithoutShapesGivesAnEmptyList) {
   const mapping::OccupancyMap empty_map;
   PlanningInput input = SceneInput(SyntheticScene());
