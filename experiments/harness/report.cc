@@ -47,21 +47,6 @@ struct CellId {
 
 CellId CellOf(const TrialSpec& spec) { return {spec.scenario, spec.planner, JoinGrid(spec.grid)}; }
 
-std::string PlannerName(const std::string& planner) {
-  if (planner == "nbvsc") return "NBV-SC";
-  if (planner == "rvp") return "RVP";
-  if (planner == "rvp_vpd") return "RVP+VPD";
-  return planner;
-}
-
-std::string ScenarioName(const std::string& scenario) {
-  const std::string prefix = "scenario";
-  if (scenario.rfind(prefix, 0) == 0 && scenario.size() > prefix.size()) {
-    return "Scenario " + scenario.substr(prefix.size());
-  }
-  return scenario;
-}
-
 // The area under a step curve over [0, budget], divided by the budget.
 double StepArea(const TrialResult& trial, const std::string& metric) {
   const double budget = trial.spec.budget_s;
@@ -103,22 +88,15 @@ double MeanOverFruits(const TrialResult& trial, Get get) {
   return n == 0 ? kNaN : sum / n;
 }
 
-std::string Sci(double p) {
-  std::ostringstream out;
-  if (p < 0.001) {
-    out << std::scientific << std::setprecision(1) << p;
-  } else {
-    out << std::fixed << std::setprecision(3) << p;
-  }
-  return out.str();
-}
-
 // --- Aggregation ---
 
 struct Cells {
   std::map<CellId, std::vector<const TrialResult*>> complete;
   std::map<CellId, int> failed, pending;
   std::vector<std::string> scenarios, planners, grids;  // sorted, distinct
+  // The table rows: every (grid point, planner) the manifest has trials of, grid points slowest
+  // (in a sweep, a planner without the grid has only the empty grid point).
+  std::vector<std::pair<std::string, std::string>> rows;
 };
 
 Cells GroupCells(const ExperimentResults& results) {
@@ -140,6 +118,15 @@ Cells GroupCells(const ExperimentResults& results) {
   std::stable_partition(cells.planners.begin(), cells.planners.end(),
                         [](const std::string& p) { return p == kReference; });
   cells.grids.assign(grids.begin(), grids.end());
+  for (const std::string& grid : cells.grids) {
+    for (const std::string& planner : cells.planners) {
+      for (const std::string& scenario : cells.scenarios) {
+        if (cells.complete.count({scenario, planner, grid}) == 0) continue;
+        cells.rows.emplace_back(grid, planner);
+        break;
+      }
+    }
+  }
   return cells;
 }
 
@@ -315,13 +302,11 @@ double BestMean(const Lookup& lookup, const Cells& cells, const MetricDef& metri
                 const std::string& scenario) {
   double best = kNaN;
   if (metric.better == Better::kNone) return best;
-  for (const std::string& grid : cells.grids) {
-    for (const std::string& planner : cells.planners) {
-      const CellRow* row = lookup.Cell(metric.name, {scenario, planner, grid});
-      if (row == nullptr || !row->mean) continue;
-      const double m = std::round(*row->mean * std::pow(10.0, metric.decimals));
-      if (std::isnan(best) || (metric.better == Better::kHigher ? m > best : m < best)) best = m;
-    }
+  for (const auto& [grid, planner] : cells.rows) {
+    const CellRow* row = lookup.Cell(metric.name, {scenario, planner, grid});
+    if (row == nullptr || !row->mean) continue;
+    const double m = std::round(*row->mean * std::pow(10.0, metric.decimals));
+    if (std::isnan(best) || (metric.better == Better::kHigher ? m > best : m < best)) best = m;
   }
   return best;
 }
@@ -405,23 +390,21 @@ void MetricTable(const Lookup& lookup, const Cells& cells, const MetricDef& metr
     << "}\n\\toprule\nPlanner";
   for (const std::string& s : cells.scenarios) t << " & " << ScenarioName(s);
   t << " \\\\\n\\midrule\n";
-  for (const std::string& grid : cells.grids) {
-    for (const std::string& planner : cells.planners) {
-      m << "| " << RowLabel(planner, grid) << " |";
-      t << Tex(RowLabel(planner, grid));
-      for (const std::string& scenario : cells.scenarios) {
-        const CellText c = FormatCell(lookup, cells, metric, {scenario, planner, grid});
-        if (!c.present) {
-          m << " n/a |";
-          t << " & n/a";
-          continue;
-        }
-        m << " " << MarkdownValue(c) << " (" << c.n << ") |";
-        t << " & $" << (c.bold ? "\\mathbf{" + c.value + "}" : c.value) << " \\pm " << c.se << "$";
+  for (const auto& [grid, planner] : cells.rows) {
+    m << "| " << RowLabel(planner, grid) << " |";
+    t << Tex(RowLabel(planner, grid));
+    for (const std::string& scenario : cells.scenarios) {
+      const CellText c = FormatCell(lookup, cells, metric, {scenario, planner, grid});
+      if (!c.present) {
+        m << " n/a |";
+        t << " & n/a";
+        continue;
       }
-      m << "\n";
-      t << " \\\\\n";
+      m << " " << MarkdownValue(c) << " (" << c.n << ") |";
+      t << " & $" << (c.bold ? "\\mathbf{" + c.value + "}" : c.value) << " \\pm " << c.se << "$";
     }
+    m << "\n";
+    t << " \\\\\n";
   }
   t << "\\bottomrule\n\\end{tabular}\n\\end{table}\n\n";
   m << "\n";
@@ -449,8 +432,8 @@ void MetricTable(const Lookup& lookup, const Cells& cells, const MetricDef& metr
           continue;
         }
         any = true;
-        tm << " " << Sci(test->p) << (test->significant ? "*" : "") << " (" << Sci(test->p_holm)
-           << ") |";
+        tm << " " << PValueText(test->p) << (test->significant ? "*" : "") << " ("
+           << PValueText(test->p_holm) << ") |";
       }
       tm << "\n";
     }
@@ -483,26 +466,23 @@ void RobustAccuracyTable(const Lookup& lookup, const Cells& cells, std::string* 
   for (size_t i = 0; i < cells.scenarios.size(); ++i) t << " & median & $\\geq 80$\\,\\%";
   t << " \\\\\n\\midrule\n";
   auto opt = [](const std::optional<double>& v) { return v ? Fixed(*v, 1) : std::string("n/a"); };
-  for (const std::string& grid : cells.grids) {
-    for (const std::string& planner : cells.planners) {
-      m << "| " << RowLabel(planner, grid) << " |";
-      t << Tex(RowLabel(planner, grid));
-      for (const std::string& scenario : cells.scenarios) {
-        const auto it = lookup.fruit_cells.find({scenario, planner, grid});
-        if (it == lookup.fruit_cells.end()) {
-          m << " n/a | n/a |";
-          t << " & n/a & n/a";
-          continue;
-        }
-        const FruitCellRow& r = it->second;
-        m << " " << opt(r.median_accuracy_fitted_pct) << " (" << opt(r.median_accuracy_mesh_pct)
-          << ") | " << opt(r.share_at_80_fitted_pct) << " (" << opt(r.share_at_80_mesh_pct)
-          << ") |";
-        t << " & " << opt(r.median_accuracy_fitted_pct) << " & " << opt(r.share_at_80_fitted_pct);
+  for (const auto& [grid, planner] : cells.rows) {
+    m << "| " << RowLabel(planner, grid) << " |";
+    t << Tex(RowLabel(planner, grid));
+    for (const std::string& scenario : cells.scenarios) {
+      const auto it = lookup.fruit_cells.find({scenario, planner, grid});
+      if (it == lookup.fruit_cells.end()) {
+        m << " n/a | n/a |";
+        t << " & n/a & n/a";
+        continue;
       }
-      m << "\n";
-      t << " \\\\\n";
+      const FruitCellRow& r = it->second;
+      m << " " << opt(r.median_accuracy_fitted_pct) << " (" << opt(r.median_accuracy_mesh_pct)
+        << ") | " << opt(r.share_at_80_fitted_pct) << " (" << opt(r.share_at_80_mesh_pct) << ") |";
+      t << " & " << opt(r.median_accuracy_fitted_pct) << " & " << opt(r.share_at_80_fitted_pct);
     }
+    m << "\n";
+    t << " \\\\\n";
   }
   t << "\\bottomrule\n\\end{tabular}\n\\end{table}\n\n";
   m << "\n";
@@ -531,20 +511,18 @@ void FScoreTable(const Lookup& lookup, const Cells& cells, std::string* md, std:
     << "\n";
   t << " \\\\\n\\midrule\n";
   for (const std::string& scenario : cells.scenarios) {
-    for (const std::string& grid : cells.grids) {
-      for (const std::string& planner : cells.planners) {
-        m << "| " << ScenarioName(scenario) << " | " << RowLabel(planner, grid) << " |";
-        t << Tex(ScenarioName(scenario)) << " & " << Tex(RowLabel(planner, grid));
-        for (int k = 1; k <= 10; ++k) {
-          const CellText c =
-              FormatCell(lookup, cells, ReportMetric("f_score_" + std::to_string(k) + "mm"),
-                         {scenario, planner, grid});
-          m << " " << MarkdownValue(c) << " |";
-          t << " & " << (c.present ? (c.bold ? "\\textbf{" + c.value + "}" : c.value) : "n/a");
-        }
-        m << "\n";
-        t << " \\\\\n";
+    for (const auto& [grid, planner] : cells.rows) {
+      m << "| " << ScenarioName(scenario) << " | " << RowLabel(planner, grid) << " |";
+      t << Tex(ScenarioName(scenario)) << " & " << Tex(RowLabel(planner, grid));
+      for (int k = 1; k <= 10; ++k) {
+        const CellText c =
+            FormatCell(lookup, cells, ReportMetric("f_score_" + std::to_string(k) + "mm"),
+                       {scenario, planner, grid});
+        m << " " << MarkdownValue(c) << " |";
+        t << " & " << (c.present ? (c.bold ? "\\textbf{" + c.value + "}" : c.value) : "n/a");
       }
+      m << "\n";
+      t << " \\\\\n";
     }
   }
   t << "\\bottomrule\n\\end{tabular}\n\\end{table}\n\n";
@@ -563,18 +541,16 @@ void TrialsTable(const Cells& cells, std::string* md) {
     const auto it = map.find(id);
     return it == map.end() ? 0 : it->second;
   };
-  for (const std::string& grid : cells.grids) {
-    for (const std::string& planner : cells.planners) {
-      m << "| " << RowLabel(planner, grid) << " |";
-      for (const std::string& scenario : cells.scenarios) {
-        const CellId id{scenario, planner, grid};
-        const auto it = cells.complete.find(id);
-        const size_t complete = it == cells.complete.end() ? 0 : it->second.size();
-        m << " " << complete << " / " << count(cells.failed, id) << " / "
-          << count(cells.pending, id) << " |";
-      }
-      m << "\n";
+  for (const auto& [grid, planner] : cells.rows) {
+    m << "| " << RowLabel(planner, grid) << " |";
+    for (const std::string& scenario : cells.scenarios) {
+      const CellId id{scenario, planner, grid};
+      const auto it = cells.complete.find(id);
+      const size_t complete = it == cells.complete.end() ? 0 : it->second.size();
+      m << " " << complete << " / " << count(cells.failed, id) << " / " << count(cells.pending, id)
+        << " |";
     }
+    m << "\n";
   }
   *md += m.str() + "\n";
 }
@@ -644,7 +620,8 @@ std::vector<FindingRow> MakeFindings(const Lookup& lookup, const Cells& cells) {
       const std::optional<double> a = MeanOf(lookup, metric, s, "nbvsc");
       const std::optional<double> b = MeanOf(lookup, metric, s, baseline);
       *evidence += (evidence->empty() ? "" : "; ") + scenario_short(s) + ": " +
-                   Versus(a, b, ReportMetric(metric).decimals) + ", p = " + (t ? Sci(t->p) : "n/a");
+                   Versus(a, b, ReportMetric(metric).decimals) +
+                   ", p = " + (t ? PValueText(t->p) : "n/a");
       ok = ok && t != nullptr && t->significant;
     }
     return ok;
@@ -688,7 +665,7 @@ std::vector<FindingRow> MakeFindings(const Lookup& lookup, const Cells& cells) {
       const auto b = MeanOf(lookup, "volume_accuracy_fitted", s, "rvp_vpd");
       const TestRow* t = lookup.Test("volume_accuracy_fitted", s, "", "rvp_vpd");
       e += (e.empty() ? "" : "; ") + scenario_short(s) + ": " + Versus(a, b, 1) +
-           ", p = " + (t ? Sci(t->p) : "n/a");
+           ", p = " + (t ? PValueText(t->p) : "n/a");
       ok = ok && a && b && *a > *b;
     }
     add(claims[1], "higher mean in each scenario (the paper claims no significance here)", e, ok);
@@ -752,7 +729,7 @@ std::vector<FindingRow> MakeFindings(const Lookup& lookup, const Cells& cells) {
             metrics::MannWhitney(detected(s, "nbvsc"), detected(s, b), metrics::Alternative::kLess);
         e += (e.empty() ? "" : "; ") + scenario_short(s) + " vs " + PlannerName(b) + ": " +
              Versus(MeanOf(lookup, "detected", s, "nbvsc"), MeanOf(lookup, "detected", s, b), 1) +
-             ", p(fewer) = " + Sci(fewer.p_value);
+             ", p(fewer) = " + PValueText(fewer.p_value);
         ok = ok && fewer.valid && fewer.p_value >= kAlpha;
       }
     }
@@ -849,16 +826,14 @@ std::string ReadmeSnippet(const Lookup& lookup, const Cells& cells, const Meta& 
   for (size_t i = 0; i < columns.size(); ++i) m << "---|";
   m << "\n";
   for (const std::string& scenario : cells.scenarios) {
-    for (const std::string& grid : cells.grids) {
-      for (const std::string& planner : cells.planners) {
-        m << "| " << ScenarioName(scenario) << " | " << RowLabel(planner, grid) << " |";
-        for (const auto& c : columns) {
-          const CellText t =
-              FormatCell(lookup, cells, ReportMetric(c.first), {scenario, planner, grid});
-          m << " " << MarkdownValue(t) << " |";
-        }
-        m << "\n";
+    for (const auto& [grid, planner] : cells.rows) {
+      m << "| " << ScenarioName(scenario) << " | " << RowLabel(planner, grid) << " |";
+      for (const auto& c : columns) {
+        const CellText t =
+            FormatCell(lookup, cells, ReportMetric(c.first), {scenario, planner, grid});
+        m << " " << MarkdownValue(t) << " |";
       }
+      m << "\n";
     }
   }
   m << "\nMean ± SE over " << meta.trials << " trials (" << meta.experiment << ", commit "
@@ -897,6 +872,7 @@ const std::vector<MetricDef>& ReportMetrics() {
         {"views", "Views", "", Better::kNone, 1},
         {"plan_length", "Plan length used", "s", Better::kNone, 1},
         {"contacts", "Robot-plant contact events", "", Better::kNone, 1},
+        {"vpd_dropped_share", "Candidates VpD dropped", "%", Better::kNone, 1},
     };
     // The F-score at every threshold (FScoreThresholdsMm: 1 to 10 mm), before precision_5mm.
     auto at = std::find_if(m.begin(), m.end(),
@@ -963,6 +939,15 @@ double TrialValue(const TrialResult& trial, const std::string& metric) {
   if (metric == "views") return s.views;
   if (metric == "plan_length") return s.plan_length_s;
   if (metric == "contacts") return s.contacts;
+  if (metric == "vpd_dropped_share") {
+    // Over the iterations that chose a view; NaN without VpD (RVP) or without the columns.
+    double checked = 0.0, dropped = 0.0;
+    for (const ViewRecord& v : trial.views) {
+      checked += v.vpd_checked.value_or(0.0);
+      dropped += v.vpd_dropped.value_or(0.0);
+    }
+    return checked > 0.0 ? 100.0 * dropped / checked : kNaN;
+  }
   throw InputError("unknown report metric '" + metric + "'");
 }
 
@@ -1077,6 +1062,9 @@ Report MakeReport(const ExperimentResults& results, const std::vector<PaperValue
     lookup.tests[{t.metric, t.scenario, t.grid, t.baseline}] = t;
   }
   report.paper = paper;
+  if (const std::optional<SweepInfo> sweep = SweepOf(results.manifest)) {
+    report.sweep = MakeSweepReport(results, *sweep, report.cells);
+  }
 
   // Warnings: a partial experiment.
   std::set<int> sizes;
@@ -1122,6 +1110,7 @@ Report MakeReport(const ExperimentResults& results, const std::vector<PaperValue
     }
     md += "\n";
   }
+  if (report.sweep) md += report.sweep->markdown;
   md += "## Tables\n\n";
   // The tables in order: a metric and its caption's note; "robust" and "f_scores" are the two
   // tables of several values per cell.
@@ -1243,6 +1232,10 @@ void WriteReport(const Report& report, const std::string& out_dir) {
   WriteTextFile((dir / "report.md").string(), report.markdown);
   WriteTextFile((dir / "tables.tex").string(), report.latex);
   WriteTextFile((dir / "readme_snippet.md").string(), report.readme_snippet);
+  if (report.sweep) {
+    WriteTextFile((dir / "sweep.json").string(), config::ToJson(report.sweep->info) + "\n");
+    WriteTextFile((dir / "sweep_tests.csv").string(), config::ToCsv(report.sweep->tests));
+  }
 }
 
 }  // namespace nbv::harness

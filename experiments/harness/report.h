@@ -265,7 +265,103 @@ struct FindingRow {
   }
 };
 
+// --- Sweeps: an experiment with a grid (docs/report.md, "Sweeps") ---
+
+// One axis of the grid as the manifest gives it: the config key, its values in grid order, and
+// the reference value, the default config's (the paper's setting); empty when the default is
+// not one of the values (the axis then has no reference point).
+struct SweepAxis {
+  std::string key;
+  std::vector<std::string> values;
+  std::string reference;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("key", &key);
+    a->Visit("values", &values);
+    a->Visit("reference", &reference);
+  }
+};
+
+// sweep.json: the axes, the reference grid point, the metrics the sweep section reports and the
+// planners the grid applies to (for the heatmaps of scripts/report-figures.py).
+struct SweepInfo {
+  std::vector<SweepAxis> axes;
+  std::string reference_grid;  // the cells.csv grid string of the reference point; "" if none
+  std::vector<std::string> metrics;
+  std::vector<std::string> grid_planners;   // planners with grid points
+  std::vector<std::string> other_planners;  // planners run once per scenario and seed
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("axes", &axes);
+    a->Visit("reference_grid", &reference_grid);
+    a->Visit("metrics", &metrics);
+    a->Visit("grid_planners", &grid_planners);
+    a->Visit("other_planners", &other_planners);
+  }
+};
+
+// sweep_tests.csv: a grid point of a planner against the reference point of the same planner
+// and scenario: one-sided Mann-Whitney U in the metric's better direction (H1: the grid point
+// is better); p_holm over the planner's grid points for that scenario and metric. `best` marks
+// the grid point with the best mean (the reference itself, with p = 1, when no other is better).
+struct SweepTestRow {
+  std::string metric;
+  std::string scenario;
+  std::string planner;
+  std::string grid;
+  std::string alternative;  // greater / less
+  int n_x = 0;
+  int n_y = 0;
+  std::optional<double> mean;
+  std::optional<double> reference_mean;
+  double u = 0.0;
+  double p = 1.0;
+  double p_holm = 1.0;
+  bool exact = false;
+  bool significant = false;  // p < 0.05, unadjusted
+  bool best = false;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("metric", &metric);
+    a->Visit("scenario", &scenario);
+    a->Visit("planner", &planner);
+    a->Visit("grid", &grid);
+    a->Visit("alternative", &alternative);
+    a->Visit("n_x", &n_x);
+    a->Visit("n_y", &n_y);
+    a->Visit("mean", &mean);
+    a->Visit("reference_mean", &reference_mean);
+    a->Visit("u", &u);
+    a->Visit("p", &p);
+    a->Visit("p_holm", &p_holm);
+    a->Visit("exact", &exact);
+    a->Visit("significant", &significant);
+    a->Visit("best", &best);
+  }
+};
+
+// The metrics a sweep's section reports, in order.
+const std::vector<std::string>& SweepMetrics();
+
+// The grid's axes from the manifest (nullopt without a grid), each with its reference value.
+std::optional<SweepInfo> SweepOf(const Manifest& manifest);
+
+struct SweepReport {
+  SweepInfo info;
+  std::vector<SweepTestRow> tests;
+  std::string markdown;  // the "Sweep" section of report.md
+};
+
+// The sweep section: every grid point's cells (from `cells`, the report's), the tests against the
+// reference point, and the best setting per planner, scenario and metric.
+SweepReport MakeSweepReport(const ExperimentResults& results, const SweepInfo& info,
+                            const std::vector<CellRow>& cells);
+
 struct Report {
+  std::optional<SweepReport> sweep;  // an experiment with a grid
   std::vector<CellRow> cells;
   std::vector<FruitCellRow> fruit_cells;
   std::vector<CurveRow> curves;
