@@ -12,6 +12,10 @@ Reads (all in REPORT_DIR):
   paper.csv           metric,scenario,planner,mean,se,source   (rows of metric planning_time
                       give the paper's mean planning time per iteration; others are ignored)
   meta.json           {"commit", "machine", "date", "experiment", "trials"} for the footer line
+  sweep.json          (a sweep only) {"axes": [{"key", "values", "reference"}], "reference_grid",
+                      "metrics", "grid_planners"}; with it the three figures above show only the
+                      paper's setting and the planners without the grid, and cells.csv
+                      (scenario,planner,grid,metric,n,mean) gives the heatmaps
 
 Writes (in REPORT_DIR/figures/, .png and .pdf each):
   curves          detected fruits (top) and mean volume accuracy (bottom) over plan length, one
@@ -20,6 +24,8 @@ Writes (in REPORT_DIR/figures/, .png and .pdf each):
                   mean as a marker (iterations.csv, paper.csv)
   fruit_accuracy  per-fruit volume accuracy (fitted), jittered points and a box per planner,
                   clipped to [-100, 100] % with the runaway fits marked (fruit_accuracy.csv)
+  sweep_<metric>  (a sweep only) per planner with the grid and pair of axes, a heatmap of the
+                  cell means, the other axes at the paper's setting (cells.csv, sweep.json)
 
 A figure whose input is missing or has no rows is skipped with a warning on stderr. The written
 paths are printed on stdout.
@@ -219,9 +225,192 @@ def panel_row(n_panels, height_in):
     )
 
 
-def draw_curves(report_dir, footer, written):
+def read_sweep(report_dir):
+    """sweep.json (an experiment with a grid), or None without one."""
+    path = os.path.join(report_dir, "sweep.json")
+    if not os.path.isfile(path):
+        return None
+    try:
+        with open(path) as f:
+            sweep = json.load(f)
+    except (OSError, ValueError) as error:
+        raise InputError("cannot read %s (%s)" % (path, error))
+    for key in ("axes", "reference_grid", "metrics", "grid_planners"):
+        if key not in sweep:
+            raise InputError("%s lacks the key %s" % (path, key))
+    if not sweep["reference_grid"]:
+        warn(
+            "%s: the paper's setting is no grid point; the curves, planning time and accuracy "
+            "figures show only the planners without the grid" % path
+        )
+    return sweep
+
+
+def at_reference(rows, grids):
+    """In a sweep (grids not None), the rows of the planners without the grid and of the paper's
+    setting; all rows otherwise."""
+    if grids is None:
+        return rows
+    return [r for r in rows if r.get("grid", "") in grids]
+
+
+def short_key(key):
+    return key.rsplit(".", 1)[-1]
+
+
+def draw_sweep(report_dir, footer, written, sweep):
+    """One figure per metric: for each planner with the grid (rows) and each pair of axes
+    (columns), a heatmap of the cell means over the two axes, the other axes at the paper's
+    setting; one colour scale per figure, the paper's setting outlined."""
+    path = os.path.join(report_dir, "cells.csv")
+    rows = read_csv(path, ["scenario", "planner", "grid", "metric", "n", "mean"])
+    axes_info = sweep["axes"]
+    reference = [a["reference"] for a in axes_info]
+    if len(axes_info) == 1:
+        pairs = [(0, None)]
+    else:
+        pairs = [(i, j) for i in range(len(axes_info)) for j in range(i + 1, len(axes_info))]
+    if any(not r for r in reference) and len(axes_info) > 2:
+        warn("%s: the paper's setting is no grid point; no sweep heatmaps" % path)
+        return
+    scenarios = sorted({r["scenario"] for r in rows if r["grid"]})
+    panels = [(p, s) for s in scenarios for p in sweep["grid_planners"]]
+    means = {}
+    for r, m in zip(rows, numbers(path, rows, "mean")):
+        means[(r["metric"], r["scenario"], r["planner"], r["grid"])] = m
+
+    labels = dict(zip(sweep["metrics"], sweep.get("metric_labels", [])))
+
+    def grid_of(values):
+        return ";".join("%s=%s" % (a["key"], v) for a, v in zip(axes_info, values))
+
+    for metric in sweep["metrics"]:
+        if not any(r["metric"] == metric for r in rows):
+            warn("%s has no rows of %s; no sweep heatmap of it" % (path, metric))
+            continue
+        fig, axs = plt.subplots(
+            len(panels),
+            len(pairs),
+            figsize=(TWO_COLUMN_IN if len(pairs) > 1 else ONE_COLUMN_IN, 1.9 * len(panels) + 0.3),
+            squeeze=False,
+        )
+        matrices = []
+        for planner, scenario in panels:
+            for a, b in pairs:
+                va = axes_info[a]["values"]
+                vb = axes_info[b]["values"] if b is not None else [None]
+                matrix = np.full((len(va), len(vb)), math.nan)
+                for i, x in enumerate(va):
+                    for j, y in enumerate(vb):
+                        values = list(reference)
+                        values[a] = x
+                        if b is not None:
+                            values[b] = y
+                        matrix[i, j] = means.get(
+                            (metric, scenario, planner, grid_of(values)), math.nan
+                        )
+                matrices.append(matrix)
+        finite = np.concatenate([m[np.isfinite(m)] for m in matrices])
+        if finite.size == 0:
+            warn("%s: no values of %s at the sweep's grid points; no heatmap" % (path, metric))
+            plt.close(fig)
+            continue
+        lo, hi = float(finite.min()), float(finite.max())
+        if hi <= lo:
+            lo, hi = lo - 0.5, hi + 0.5
+        image = None
+        k = 0
+        for row, (planner, scenario) in enumerate(panels):
+            for column, (a, b) in enumerate(pairs):
+                ax = axs[row][column]
+                matrix = matrices[k]
+                k += 1
+                image = ax.imshow(
+                    matrix, cmap="viridis", vmin=lo, vmax=hi, origin="lower", aspect="auto"
+                )
+                va = axes_info[a]["values"]
+                vb = axes_info[b]["values"] if b is not None else [""]
+                for i in range(len(va)):
+                    for j in range(len(vb)):
+                        value = matrix[i, j]
+                        text = "n/a" if not math.isfinite(value) else "%.3g" % value
+                        shade = (value - lo) / (hi - lo) if math.isfinite(value) else 0.0
+                        ax.text(
+                            j,
+                            i,
+                            text,
+                            ha="center",
+                            va="center",
+                            fontsize=5.5,
+                            color="black" if shade > 0.6 else "white",
+                        )
+                ref_i = va.index(reference[a]) if reference[a] in va else None
+                ref_j = (
+                    vb.index(reference[b])
+                    if b is not None and reference[b] in vb
+                    else (0 if b is None else None)
+                )
+                if ref_i is not None and ref_j is not None:
+                    ax.add_patch(
+                        matplotlib.patches.Rectangle(
+                            (ref_j - 0.5, ref_i - 0.5), 1, 1, fill=False, edgecolor="red", lw=1.0
+                        )
+                    )
+                ax.set_yticks(range(len(va)))
+                ax.set_yticklabels(
+                    ["%.3g" % float(v) if re.fullmatch(r"[-+.0-9eE]+", v) else v for v in va]
+                )
+                ax.set_ylabel(short_key(axes_info[a]["key"]))
+                if b is not None:
+                    ax.set_xticks(range(len(vb)))
+                    ax.set_xticklabels(
+                        ["%.3g" % float(v) if re.fullmatch(r"[-+.0-9eE]+", v) else v for v in vb]
+                    )
+                    ax.set_xlabel(short_key(axes_info[b]["key"]))
+                else:
+                    ax.set_xticks([])
+                fixed = [
+                    "%s %s" % (short_key(axes_info[c]["key"]), reference[c])
+                    for c in range(len(axes_info))
+                    if c != a and c != b
+                ]
+                title = planner_name(planner)
+                if len(scenarios) > 1:
+                    title += ", " + scenario_name(scenario)
+                if fixed:
+                    title += " (" + ", ".join(fixed) + ")"
+                ax.set_title(title)
+        notes = [
+            "Cell means over the trials; the other axes at the paper's setting (outlined in red)."
+        ]
+        footer_lines = notes + ([footer] if footer else [])
+        height, width = fig.get_figheight(), fig.get_figwidth()
+        left, right = 0.55 / width, 1.0 - 0.85 / width
+        bottom = (len(footer_lines) * FOOTER_LINE_IN + 0.45) / height
+        top = 1.0 - 0.22 / height
+        fig.subplots_adjust(
+            left=left, right=right, top=top, bottom=bottom, hspace=0.75, wspace=0.55
+        )
+        cax = fig.add_axes([right + 0.12 / width, bottom, 0.1 / width, top - bottom])
+        fig.colorbar(image, cax=cax).set_label(labels.get(metric, metric))
+        for i, line in enumerate(reversed(footer_lines)):
+            fig.text(
+                0.5,
+                (0.02 + i * FOOTER_LINE_IN) / height,
+                line,
+                ha="center",
+                va="bottom",
+                fontsize=FOOTER_FONT_PT,
+                color="0.45",
+            )
+        save(fig, report_dir, "sweep_" + metric, written)
+
+
+def draw_curves(report_dir, footer, written, grids):
     path = os.path.join(report_dir, "curves.csv")
-    rows = read_csv(path, ["scenario", "planner", "metric", "t_s", "n", "mean", "se"])
+    rows = at_reference(
+        read_csv(path, ["scenario", "planner", "metric", "t_s", "n", "mean", "se"]), grids
+    )
     metrics = [
         ("detected", "Detected fruits", 1.0),
         ("mean_accuracy_fitted", "Mean volume accuracy [%]", 100.0),
@@ -288,12 +477,12 @@ def paper_planning_means(report_dir):
     }
 
 
-def draw_planning_time(report_dir, footer, written):
+def draw_planning_time(report_dir, footer, written, grids):
     path = os.path.join(report_dir, "iterations.csv")
     if not os.path.isfile(path):
         warn("%s is missing; no planning time figure" % path)
         return
-    rows = read_csv(path, ["scenario", "planner", "planning_s"])
+    rows = at_reference(read_csv(path, ["scenario", "planner", "planning_s"]), grids)
     times = numbers(path, rows, "planning_s")
     keep = np.isfinite(times) & (times > 0)
     if not keep.all():
@@ -373,12 +562,12 @@ def draw_planning_time(report_dir, footer, written):
     save(fig, report_dir, "planning_time", written)
 
 
-def draw_fruit_accuracy(report_dir, footer, written):
+def draw_fruit_accuracy(report_dir, footer, written, grids):
     path = os.path.join(report_dir, "fruit_accuracy.csv")
     if not os.path.isfile(path):
         warn("%s is missing; no fruit accuracy figure" % path)
         return
-    rows = read_csv(path, ["scenario", "planner", "accuracy_fitted"])
+    rows = at_reference(read_csv(path, ["scenario", "planner", "accuracy_fitted"]), grids)
     accuracy = numbers(path, rows, "accuracy_fitted") * 100.0
     keep = np.isfinite(accuracy)
     rows = [r for r, k in zip(rows, keep) if k]
@@ -497,9 +686,13 @@ def main(args):
     footer = read_meta(report_dir)
     written = []
     try:
-        draw_curves(report_dir, footer, written)
-        draw_planning_time(report_dir, footer, written)
-        draw_fruit_accuracy(report_dir, footer, written)
+        sweep = read_sweep(report_dir)
+        grids = None if sweep is None else {"", sweep["reference_grid"]}
+        draw_curves(report_dir, footer, written, grids)
+        draw_planning_time(report_dir, footer, written, grids)
+        draw_fruit_accuracy(report_dir, footer, written, grids)
+        if sweep is not None:
+            draw_sweep(report_dir, footer, written, sweep)
     except InputError as error:
         print("report-figures: error: %s" % error, file=sys.stderr)
         return 1

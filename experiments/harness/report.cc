@@ -359,12 +359,6 @@ std::string Tex(const std::string& text) {
   return out;
 }
 
-std::string Caption(const MetricDef& metric) {
-  std::string caption = metric.label;
-  if (!metric.unit.empty()) caption += " [" + metric.unit + "]";
-  return caption;
-}
-
 std::string DirectionNote(const MetricDef& metric) {
   if (metric.better == Better::kHigher) return "higher is better";
   if (metric.better == Better::kLower) return "lower is better";
@@ -375,7 +369,7 @@ std::string DirectionNote(const MetricDef& metric) {
 void MetricTable(const Lookup& lookup, const Cells& cells, const MetricDef& metric,
                  const std::string& note, std::string* md, std::string* tex) {
   std::ostringstream m, t;
-  m << "### " << Caption(metric) << "\n\n";
+  m << "### " << MetricCaption(metric) << "\n\n";
   m << "Mean ± SE over the cell's trials at the end of the budget (n per cell in parentheses)";
   if (!DirectionNote(metric).empty()) m << "; " << DirectionNote(metric) << ", best in bold";
   m << ". " << note << "\n\n| Planner |";
@@ -383,7 +377,7 @@ void MetricTable(const Lookup& lookup, const Cells& cells, const MetricDef& metr
   m << "\n|---|";
   for (size_t i = 0; i < cells.scenarios.size(); ++i) m << "---|";
   m << "\n";
-  t << "\\begin{table}[t]\n\\centering\n\\caption{" << Tex(Caption(metric))
+  t << "\\begin{table}[t]\n\\centering\n\\caption{" << Tex(MetricCaption(metric))
     << ": mean $\\pm$ SE over the trials";
   if (!DirectionNote(metric).empty()) t << "; " << DirectionNote(metric) << ", best in bold";
   t << ". " << Tex(note) << "}\n\\begin{tabular}{l" << std::string(cells.scenarios.size(), 'r')
@@ -574,7 +568,7 @@ void PaperTable(const Lookup& lookup, const Cells& cells, const std::vector<Pape
                " (" + std::to_string(row->n) + ")";
       }
     }
-    m << "| " << Caption(metric) << " | " << ScenarioName(v.scenario) << " | "
+    m << "| " << MetricCaption(metric) << " | " << ScenarioName(v.scenario) << " | "
       << PlannerName(v.planner) << " | " << Fixed(v.mean, metric.decimals)
       << (v.se ? " ± " + Fixed(*v.se, metric.decimals) : "") << " | " << ours << " |\n";
   }
@@ -885,6 +879,10 @@ const std::vector<MetricDef>& ReportMetrics() {
     return m;
   }();
   return metrics;
+}
+
+std::string MetricCaption(const MetricDef& metric) {
+  return metric.unit.empty() ? metric.label : metric.label + " [" + metric.unit + "]";
 }
 
 const MetricDef& ReportMetric(const std::string& name) {

@@ -54,6 +54,8 @@ struct MetricDef {
 // The report's metrics, in table order (docs/report.md defines each).
 const std::vector<MetricDef>& ReportMetrics();
 const MetricDef& ReportMetric(const std::string& name);
+// "label [unit]", or the label alone for a count.
+std::string MetricCaption(const MetricDef& metric);
 
 // The value of one metric for one trial; NaN where it is undefined (e.g. the accuracy of a trial
 // that detected nothing). Curve areas integrate the trial's views as a step function (each
@@ -289,6 +291,7 @@ struct SweepInfo {
   std::vector<SweepAxis> axes;
   std::string reference_grid;  // the cells.csv grid string of the reference point; "" if none
   std::vector<std::string> metrics;
+  std::vector<std::string> metric_labels;   // each metric's MetricCaption, for the figures
   std::vector<std::string> grid_planners;   // planners with grid points
   std::vector<std::string> other_planners;  // planners run once per scenario and seed
 
@@ -297,6 +300,7 @@ struct SweepInfo {
     a->Visit("axes", &axes);
     a->Visit("reference_grid", &reference_grid);
     a->Visit("metrics", &metrics);
+    a->Visit("metric_labels", &metric_labels);
     a->Visit("grid_planners", &grid_planners);
     a->Visit("other_planners", &other_planners);
   }

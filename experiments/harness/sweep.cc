@@ -120,6 +120,9 @@ std::optional<SweepInfo> SweepOf(const Manifest& manifest) {
                                     [](const SweepAxis& a) { return !a.reference.empty(); });
   info.reference_grid = complete ? Join(reference, ";") : "";
   info.metrics = SweepMetrics();
+  for (const std::string& name : info.metrics) {
+    info.metric_labels.push_back(MetricCaption(ReportMetric(name)));
+  }
   for (const std::string& p : grid_planners) {
     if (p == "nbvsc")
       info.grid_planners.insert(info.grid_planners.begin(), p);
@@ -272,7 +275,7 @@ SweepReport MakeSweepReport(const ExperimentResults& results, const SweepInfo& i
         point.push_back(ShortKey(info.axes[i].key) + " " + v[i]);
       }
       m << "| " << ScenarioName(t.scenario) << " | " << PlannerName(t.planner) << " | "
-        << metric.label << (metric.unit.empty() ? "" : " [" + metric.unit + "]") << " | "
+        << MetricCaption(metric) << " | "
         << MeanSe(cell_of, {t.metric, t.scenario, t.planner, info.reference_grid}, metric.decimals)
         << " | " << (is_reference ? "the paper's" : Join(point, ", ")) << " | "
         << MeanSe(cell_of, {t.metric, t.scenario, t.planner, t.grid}, metric.decimals) << " | "
@@ -285,7 +288,7 @@ SweepReport MakeSweepReport(const ExperimentResults& results, const SweepInfo& i
   }
   for (const std::string& metric_name : info.metrics) {
     const MetricDef& metric = ReportMetric(metric_name);
-    m << "### " << metric.label << (metric.unit.empty() ? "" : " [" + metric.unit + "]")
+    m << "### " << MetricCaption(metric)
       << ": every grid point\n\nMean ± SE (n) at the end of the budget";
     if (metric.better == Better::kHigher) m << "; higher is better";
     if (metric.better == Better::kLower) m << "; lower is better";

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -35,6 +36,9 @@ struct FakeTrial {
   double planning_ms = 0.0;
   std::vector<std::tuple<double, int, std::optional<double>>> views;  // t, detected, accuracy
   std::vector<double> fruit_accuracies;
+  std::vector<std::string> grid;  // the grid point's "key=value" (a sweep)
+  int vpd_checked = 0;            // per view after the home view (not written when 0)
+  int vpd_dropped = 0;
 };
 
 TrialSpec SpecOf(const FakeTrial& f, int index) {
@@ -47,6 +51,9 @@ TrialSpec SpecOf(const FakeTrial& f, int index) {
   spec.seed = f.seed;
   spec.budget_s = 10.0;
   spec.config_hash = "hash" + std::to_string(index);
+  spec.grid = f.grid;
+  spec.overrides = f.grid;
+  for (const std::string& g : f.grid) spec.id += "_" + g;
   return spec;
 }
 
@@ -75,6 +82,10 @@ std::string WriteExperiment(const std::vector<FakeTrial>& trials, size_t written
       v.metrics.detected = detected;
       v.metrics.fruits = 10;
       v.metrics.mean_accuracy_fitted = accuracy;
+      if (!views.empty() && f.vpd_checked > 0) {
+        v.vpd_checked = f.vpd_checked;
+        v.vpd_dropped = f.vpd_dropped;
+      }
       views.push_back(v);
     }
     std::vector<FruitRecord> fruits;
@@ -408,6 +419,156 @@ TEST(ReportTest, CompareCellsAppliesTheLargerOfTheTwoBands) {
   EXPECT_EQ(CompareCells({ref}, {}, {{"views", 5.0, 0.1}})[0].verdict, "FAIL")
       << "a reference cell the new run lacks fails";
   EXPECT_THROW(CompareCells({ref}, {now}, {{"no_such_metric", 1.0, 0.0}}), InputError);
+}
+
+// --- Sweeps ---
+
+// Scenario 1, one axis planner.vpd.min_vpd over 0, 0.1 (the default) and 0.3 for nbvsc and
+// rvp_vpd, and rvp once; four seeds. NBV-SC's accuracy is TwoCells' 80, 85, 90, 70 % at min_vpd
+// 0, 60, 65, 72, 75 % at 0.1 and 50 % at 0.3; RVP+VPD's is 70 % everywhere.
+std::vector<FakeTrial> SweepTrials() {
+  const std::vector<double> at_0 = {0.80, 0.85, 0.90, 0.70}, at_01 = {0.60, 0.65, 0.72, 0.75};
+  std::vector<FakeTrial> trials;
+  for (int seed = 0; seed < 4; ++seed) {
+    for (const std::string planner : {"nbvsc", "rvp", "rvp_vpd"}) {
+      for (const std::string value : {"0", "0.1", "0.3"}) {
+        if (planner == "rvp" && value != "0") continue;
+        FakeTrial f;
+        f.scenario = "scenario1";
+        f.planner = planner;
+        f.seed = static_cast<std::uint64_t>(seed);
+        if (planner != "rvp") f.grid = {"planner.vpd.min_vpd=" + value};
+        const double accuracy = planner != "nbvsc" ? 0.70
+                                : value == "0"     ? at_0[seed]
+                                : value == "0.1"   ? at_01[seed]
+                                                   : 0.50;
+        f.accuracy = accuracy;
+        f.chamfer_mm = 5.0;
+        f.detected = 4;
+        f.planning_ms = 100.0;
+        f.views = {{0.0, 0, std::nullopt}, {5.0, 4, accuracy}};
+        f.fruit_accuracies = {accuracy};
+        if (planner != "rvp") {
+          f.vpd_checked = 100;
+          f.vpd_dropped = value == "0" ? 0 : value == "0.1" ? 25 : 80;
+        }
+        trials.push_back(f);
+      }
+    }
+  }
+  return trials;
+}
+
+const SweepTestRow& FindSweepTest(const Report& r, const std::string& metric,
+                                  const std::string& planner, const std::string& grid) {
+  for (const SweepTestRow& t : r.sweep->tests) {
+    if (t.metric == metric && t.planner == planner && t.grid == grid) return t;
+  }
+  throw std::runtime_error("no sweep test " + metric + " " + planner + " " + grid);
+}
+
+TEST(SweepReportTest, TheAxesAndThePapersSettingComeFromTheManifestAndTheDefaults) {
+  const std::vector<FakeTrial> trials = SweepTrials();
+  const ExperimentResults results = LoadExperimentResults(WriteExperiment(trials, trials.size()));
+  const std::optional<SweepInfo> info = SweepOf(results.manifest);
+  ASSERT_TRUE(info.has_value());
+  ASSERT_EQ(info->axes.size(), 1u);
+  EXPECT_EQ(info->axes[0].key, "planner.vpd.min_vpd");
+  EXPECT_EQ(info->axes[0].values, (std::vector<std::string>{"0", "0.1", "0.3"}));
+  EXPECT_EQ(info->axes[0].reference, "0.1") << "the default min_vpd, written 0.1 on the grid";
+  EXPECT_EQ(info->reference_grid, "planner.vpd.min_vpd=0.1");
+  EXPECT_EQ(info->grid_planners, (std::vector<std::string>{"nbvsc", "rvp_vpd"}));
+  EXPECT_EQ(info->other_planners, (std::vector<std::string>{"rvp"}));
+  EXPECT_FALSE(SweepOf(LoadExperimentResults(WriteExperiment(TwoCells(), 8)).manifest))
+      << "an experiment without a grid is no sweep";
+}
+
+TEST(SweepReportTest, EachGridPointIsTestedAgainstThePapersSetting) {
+  const std::vector<FakeTrial> trials = SweepTrials();
+  const Report r = MakeReport(LoadExperimentResults(WriteExperiment(trials, trials.size())), {});
+  ASSERT_TRUE(r.sweep.has_value());
+  // scipy 1.10.1: mannwhitneyu([80, 85, 90, 70], [60, 65, 72, 75], alternative='greater',
+  // method='exact') -> statistic 14.0, pvalue 0.05714285714285714.
+  const SweepTestRow& at_0 =
+      FindSweepTest(r, "volume_accuracy_fitted", "nbvsc", "planner.vpd.min_vpd=0");
+  EXPECT_EQ(at_0.alternative, "greater");
+  EXPECT_DOUBLE_EQ(at_0.u, 14.0);
+  EXPECT_NEAR(at_0.p, 0.05714285714285714, 1e-12);
+  // Holm over the two other grid points: 2 * 0.0571 (the 0.3 point has p = 1).
+  EXPECT_NEAR(at_0.p_holm, 2 * 0.05714285714285714, 1e-12);
+  EXPECT_TRUE(at_0.best) << "the highest mean accuracy";
+  EXPECT_NEAR(*at_0.mean, 81.25, 1e-9);
+  EXPECT_NEAR(*at_0.reference_mean, 68.0, 1e-9);
+  // scipy 1.10.1: mannwhitneyu([50] * 4, [60, 65, 72, 75], alternative='greater',
+  // method='exact') -> statistic 0.0, pvalue 1.0.
+  EXPECT_NEAR(FindSweepTest(r, "volume_accuracy_fitted", "nbvsc", "planner.vpd.min_vpd=0.3").p, 1.0,
+              1e-12);
+  // RVP+VPD is 70 % at every grid point: no point beats the paper's, which stays the best.
+  EXPECT_TRUE(FindSweepTest(r, "volume_accuracy_fitted", "rvp_vpd", "planner.vpd.min_vpd=0.1").best)
+      << "ties keep the paper's setting";
+  EXPECT_NE(r.sweep->markdown.find("| Scenario 1 | NBV-SC | Volume accuracy (fitted ground truth) "
+                                   "[%] | 68.0 ± 3.4 (4) | min_vpd 0 | 81.2 ± 4.3 (4) | 0.057 "
+                                   "(0.114) |"),
+            std::string::npos)
+      << r.sweep->markdown;
+  EXPECT_NE(r.sweep->markdown.find("| 0.1 *paper* |"), std::string::npos) << r.sweep->markdown;
+  EXPECT_NE(r.sweep->markdown.find("RVP, without the grid: 70.0 ± 0.0 (4)."), std::string::npos)
+      << r.sweep->markdown;
+}
+
+TEST(SweepReportTest, TheShareVpdDroppedSumsTheViewsAndIsAbsentForRvp) {
+  const std::vector<FakeTrial> trials = SweepTrials();
+  const ExperimentResults results = LoadExperimentResults(WriteExperiment(trials, trials.size()));
+  for (const TrialResult& t : results.complete) {
+    const double share = TrialValue(t, "vpd_dropped_share");
+    if (t.spec.planner == "rvp") {
+      EXPECT_TRUE(std::isnan(share)) << "RVP has no VpD";
+    } else if (t.spec.grid[0] == "planner.vpd.min_vpd=0.3") {
+      EXPECT_NEAR(share, 80.0, 1e-12) << "80 of 100 checked";
+    }
+  }
+}
+
+TEST(SweepReportTest, TablesListOnlyThePlannerAndGridPairsOfTheManifest) {
+  const std::vector<FakeTrial> trials = SweepTrials();
+  const Report r = MakeReport(LoadExperimentResults(WriteExperiment(trials, trials.size())), {});
+  const size_t start = r.markdown.find("## Tables");
+  ASSERT_NE(start, std::string::npos);
+  const std::string tables = r.markdown.substr(start);
+  EXPECT_EQ(tables.find("| RVP [planner.vpd"), std::string::npos)
+      << "RVP ran without the grid: no row per grid point";
+  EXPECT_EQ(tables.find("| NBV-SC |"), std::string::npos)
+      << "NBV-SC ran only at grid points: no row without one";
+  EXPECT_NE(tables.find("| RVP |"), std::string::npos);
+  EXPECT_NE(tables.find("| NBV-SC [planner.vpd.min_vpd=0.3] |"), std::string::npos);
+}
+
+TEST(SweepReportTest, WithoutThePapersSettingOnTheGridNothingIsTested) {
+  std::vector<FakeTrial> trials = SweepTrials();
+  trials.erase(std::remove_if(trials.begin(), trials.end(),
+                              [](const FakeTrial& f) {
+                                return !f.grid.empty() && f.grid[0] == "planner.vpd.min_vpd=0.1";
+                              }),
+               trials.end());
+  const Report r = MakeReport(LoadExperimentResults(WriteExperiment(trials, trials.size())), {});
+  ASSERT_TRUE(r.sweep.has_value());
+  EXPECT_EQ(r.sweep->info.reference_grid, "");
+  EXPECT_TRUE(r.sweep->tests.empty());
+  EXPECT_NE(r.sweep->markdown.find("not a grid point"), std::string::npos) << r.sweep->markdown;
+}
+
+TEST(SweepReportTest, TheCommandWritesTheSweepFilesAndHeatmaps) {
+  const std::vector<FakeTrial> trials = SweepTrials();
+  const std::string dir = WriteExperiment(trials, trials.size());
+  std::ostringstream out, err;
+  ASSERT_EQ(RunCli({"report", dir, "--paper", "none"}, out, err), 0) << err.str();
+  for (const char* name :
+       {"sweep.json", "sweep_tests.csv", "figures/sweep_volume_accuracy_fitted.png",
+        "figures/sweep_vpd_dropped_share.png", "figures/curves.png"}) {
+    EXPECT_TRUE(fs::exists(dir + "/report/" + name)) << name << "\n" << err.str();
+  }
+  const std::string tests = dir + "/report/sweep_tests.csv";
+  EXPECT_FALSE(config::FromCsv<SweepTestRow>(testing::ReadText(tests), tests).empty());
 }
 
 }  // namespace
