@@ -47,6 +47,8 @@ class CollisionScene {
   const std::vector<RobotGeom>& robot_geoms() const { return robot_geoms_; }
 
   void SetJoints(const Eigen::VectorXd& q);
+  // The same with the link poses given (robot.LinkPoses(q), computed once by the caller).
+  void SetLinkPoses(const Eigen::VectorXd& q, const std::vector<Pose>& T_W_L);
   // MuJoCo's narrowphase for one geom pair at the current poses (after a bounding-sphere test):
   // true when their distance is below margin_m (penetration when margin_m = 0).
   bool Touching(int geom_a, int geom_b, double margin_m) const;

@@ -67,9 +67,13 @@ CollisionScene::CollisionScene(const World& world)
 CollisionScene::~CollisionScene() { mj_deleteData(data_); }
 
 void CollisionScene::SetJoints(const Eigen::VectorXd& q) {
+  SetLinkPoses(q, world_->robot().LinkPoses(q));
+}
+
+void CollisionScene::SetLinkPoses(const Eigen::VectorXd& q, const std::vector<Pose>& T_W_L) {
   const motion::RobotModel& robot = world_->robot();
   NBV_CHECK(q.size() == robot.num_dofs());
-  const std::vector<Pose> T_W_L = robot.LinkPoses(q);
+  NBV_CHECK(T_W_L.size() == robot.links().size());
   for (const RobotGeom* rg : moving_) {
     const Pose T_W_G = T_W_L[rg->link] * rg->T_L_G;
     mjtNum* xpos = data_->geom_xpos + 3 * rg->geom;
@@ -124,6 +128,14 @@ struct RobotCollisionChecker::Impl {
   std::vector<std::string> geom_names;  // by geom id, for diagnostics
 
   explicit Impl(const World& world) : scene(world) {}
+
+  // Whether some checked pair touches at the scene's current poses (the first one ends it).
+  bool AnyPairTouching() const {
+    for (const Pair& pair : pairs) {
+      if (scene.Touching(pair.a, pair.b, pair.margin_m)) return true;
+    }
+    return false;
+  }
 };
 
 RobotCollisionChecker::RobotCollisionChecker(const World& world, const RobotCollisionConfig& config)
@@ -171,10 +183,13 @@ RobotCollisionChecker::~RobotCollisionChecker() = default;
 
 bool RobotCollisionChecker::InCollision(const Eigen::VectorXd& q) const {
   impl_->scene.SetJoints(q);
-  for (const auto& pair : impl_->pairs) {
-    if (impl_->scene.Touching(pair.a, pair.b, pair.margin_m)) return true;
-  }
-  return false;
+  return impl_->AnyPairTouching();
+}
+
+bool RobotCollisionChecker::InCollisionAt(const Eigen::VectorXd& q,
+                                          const std::vector<Pose>& link_poses) const {
+  impl_->scene.SetLinkPoses(q, link_poses);
+  return impl_->AnyPairTouching();
 }
 
 std::vector<std::string> RobotCollisionChecker::CollidingPairs(const Eigen::VectorXd& q) const {

@@ -53,6 +53,8 @@ class RobotCollisionChecker final : public motion::CollisionChecker {
 
   // q in RobotModel dof order. Stops at the first colliding pair.
   bool InCollision(const Eigen::VectorXd& q) const override;
+  bool InCollisionAt(const Eigen::VectorXd& q, const std::vector<Pose>& link_poses) const override;
+  bool UsesLinkPoses() const override { return true; }
   std::string name() const override { return "static world"; }
 
   // Every checked pair in collision at q, as "upper_arm_link / pole" (link names; "floor" and

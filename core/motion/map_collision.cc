@@ -58,7 +58,15 @@ MapCollisionChecker::MapCollisionChecker(const RobotModel& robot, VoxelSet occup
 bool MapCollisionChecker::InCollision(const Eigen::VectorXd& q) const {
   NBV_CHECK_MSG(q.size() == robot_->num_dofs(), "MapCollisionChecker: q has the wrong size");
   if (occupied_.empty() || shapes_.empty()) return false;
-  const std::vector<Pose> T_W_L = robot_->LinkPoses(q);
+  return InCollisionAt(q, robot_->LinkPoses(q));
+}
+
+bool MapCollisionChecker::InCollisionAt(const Eigen::VectorXd& q,
+                                        const std::vector<Pose>& T_W_L) const {
+  NBV_CHECK_MSG(q.size() == robot_->num_dofs(), "MapCollisionChecker: q has the wrong size");
+  NBV_CHECK_MSG(T_W_L.size() == robot_->links().size(),
+                "MapCollisionChecker: one link pose per link");
+  if (occupied_.empty() || shapes_.empty()) return false;
   for (const LinkPrimitive& shape : shapes_) {
     const Pose T_W_S = T_W_L[static_cast<size_t>(shape.link)] * shape.T_L_S;
     if (ForEachTouchedCell(shape, T_W_S, [](const Eigen::Vector3i&) { return true; })) {

@@ -63,6 +63,8 @@ class MapCollisionChecker final : public CollisionChecker {
 
   // q has robot.num_dofs() entries (NBV_CHECK).
   bool InCollision(const Eigen::VectorXd& q) const override;
+  bool InCollisionAt(const Eigen::VectorXd& q, const std::vector<Pose>& link_poses) const override;
+  bool UsesLinkPoses() const override { return true; }
   std::string name() const override { return "occupancy map"; }
 
   // Removes from the snapshot every cell that the robot at q touches (by the test InCollision

@@ -11,6 +11,7 @@ StateValidity::StateValidity(const RobotModel& robot) : robot_(&robot) {}
 void StateValidity::Add(const CollisionChecker* checker) {
   NBV_CHECK(checker != nullptr);
   checkers_.push_back(checker);
+  uses_link_poses_ = uses_link_poses_ || checker->UsesLinkPoses();
 }
 
 bool StateValidity::WithinLimits(const Eigen::VectorXd& q) const {
@@ -23,8 +24,15 @@ bool StateValidity::WithinLimits(const Eigen::VectorXd& q) const {
 
 bool StateValidity::IsValid(const Eigen::VectorXd& q) const {
   if (!WithinLimits(q)) return false;
+  if (!uses_link_poses_) {
+    for (const CollisionChecker* checker : checkers_) {
+      if (checker->InCollision(q)) return false;
+    }
+    return true;
+  }
+  const std::vector<Pose> link_poses = robot_->LinkPoses(q);
   for (const CollisionChecker* checker : checkers_) {
-    if (checker->InCollision(q)) return false;
+    if (checker->InCollisionAt(q, link_poses)) return false;
   }
   return true;
 }

@@ -17,12 +17,23 @@ class CollisionChecker {
   virtual ~CollisionChecker() = default;
   // True when the robot at q touches what this checker guards.
   virtual bool InCollision(const Eigen::VectorXd& q) const = 0;
+  // The same answer, given link_poses = robot.LinkPoses(q) of the robot the checker was made
+  // for. Checkers that pose the robot's links override it (and UsesLinkPoses), so that
+  // StateValidity computes the forward kinematics once per state for all of them.
+  virtual bool InCollisionAt(const Eigen::VectorXd& q, const std::vector<Pose>& link_poses) const {
+    (void)link_poses;
+    return InCollision(q);
+  }
+  virtual bool UsesLinkPoses() const { return false; }
   // What this checker guards, for failure reasons ("static world", "occupancy map").
   virtual std::string name() const = 0;
 };
 
 // The validity of a configuration as planners and IK queries see it: joint limits first, then
 // every added checker in the order added. Checkers are not owned and must outlive this object.
+// IsValid computes the link poses once when some checker uses them
+// (CollisionChecker::InCollisionAt). Every checker must be made for the same robot model (the one
+// given here).
 class StateValidity {
  public:
   explicit StateValidity(const RobotModel& robot);
@@ -40,6 +51,7 @@ class StateValidity {
  private:
   const RobotModel* robot_;
   std::vector<const CollisionChecker*> checkers_;
+  bool uses_link_poses_ = false;  // some checker takes the link poses
 };
 
 }  // namespace nbv::motion

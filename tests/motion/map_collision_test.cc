@@ -1,4 +1,5 @@
 #include "core/motion/map_collision.h"
+#include "core/motion/validity.h"
 
 #include <gtest/gtest.h>
 
@@ -283,6 +284,34 @@ TEST(MapCollisionTest, AgreesWithBruteForceOnRandomCellsAndJoints) {
     EXPECT_GT(num_colliding, 10) << "too few colliding trials to mean anything";
     EXPECT_LT(num_colliding, 140) << "too few free trials to mean anything";
   }
+}
+
+// StateValidity hands the checkers the link poses it computed once: the answer is the one the
+// checker gives from q alone, and the one StateValidity gives is their disjunction.
+TEST(MapCollisionTest, GivenLinkPosesGiveTheSameAnswerAsTheJoints) {
+  Rng rng(8);
+  int num_colliding = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    std::vector<Eigen::Vector3i> cells;
+    for (int n = 0; n < 200; ++n) {
+      cells.emplace_back(static_cast<int>(std::floor(rng.Uniform(-90, 90))),
+                         static_cast<int>(std::floor(rng.Uniform(-90, 90))),
+                         static_cast<int>(std::floor(rng.Uniform(0, 180))));
+    }
+    const MapCollisionChecker checker(StaticArm(), VoxelSet::FromCells(kResolutionM, cells),
+                                      EveryCell());
+    ASSERT_TRUE(checker.UsesLinkPoses());
+    StateValidity validity(StaticArm());
+    validity.Add(&checker);
+    const Eigen::VectorXd q = RandomJoints(StaticArm(), rng);
+    const bool expected = checker.InCollision(q);
+    ASSERT_EQ(checker.InCollisionAt(q, StaticArm().LinkPoses(q)), expected)
+        << "q = " << q.transpose();
+    ASSERT_EQ(validity.IsValid(q), !expected) << "q = " << q.transpose();
+    num_colliding += expected ? 1 : 0;
+  }
+  EXPECT_GT(num_colliding, 10) << "too few colliding states to mean anything";
+  EXPECT_LT(num_colliding, 140) << "too few free states to mean anything";
 }
 
 // Solid balls of cells (like fruits and leaf clusters) around the arm: blocks of the checker that

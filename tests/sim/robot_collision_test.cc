@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/rng.h"
 #include "tests/harness/test_files.h"
 
 #include "sim/execution.h"
@@ -86,6 +87,24 @@ TEST_F(StaticArmCollisionTest, IsTheStaticWorldChecker) {
   EXPECT_EQ(checker_->name(), "static world");
   const motion::CollisionChecker& base = *checker_;
   EXPECT_FALSE(base.InCollision(world_->HomeJoints()));
+}
+
+TEST_F(StaticArmCollisionTest, GivenLinkPosesGiveTheSameAnswerAsTheJoints) {
+  const motion::RobotModel& robot = world_->robot();
+  ASSERT_TRUE(checker_->UsesLinkPoses());
+  Rng rng(3);
+  int num_colliding = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::VectorXd q(robot.num_dofs());
+    for (int i = 0; i < robot.num_dofs(); ++i) {
+      q[i] = rng.Uniform(robot.lower_limit(i), robot.upper_limit(i));
+    }
+    const bool expected = checker_->InCollision(q);
+    ASSERT_EQ(checker_->InCollisionAt(q, robot.LinkPoses(q)), expected) << q.transpose();
+    num_colliding += expected ? 1 : 0;
+  }
+  EXPECT_GT(num_colliding, 10) << "too few colliding states to mean anything";
+  EXPECT_LT(num_colliding, 190) << "too few free states to mean anything";
 }
 
 TEST_F(StaticArmCollisionTest, HomeWithPlantsAroundIsFree) {
