@@ -258,6 +258,14 @@ def short_key(key):
     return key.rsplit(".", 1)[-1]
 
 
+def short_value(text):
+    """A grid value for a label: a number to 3 significant digits, other text as it is."""
+    try:
+        return "%.3g" % float(text)
+    except ValueError:
+        return text
+
+
 def draw_sweep(report_dir, footer, written, sweep):
     """One figure per metric: for each planner with the grid (rows) and each pair of axes
     (columns), a heatmap of the cell means over the two axes, the other axes at the paper's
@@ -357,20 +365,16 @@ def draw_sweep(report_dir, footer, written, sweep):
                         )
                     )
                 ax.set_yticks(range(len(va)))
-                ax.set_yticklabels(
-                    ["%.3g" % float(v) if re.fullmatch(r"[-+.0-9eE]+", v) else v for v in va]
-                )
+                ax.set_yticklabels([short_value(v) for v in va])
                 ax.set_ylabel(short_key(axes_info[a]["key"]))
                 if b is not None:
                     ax.set_xticks(range(len(vb)))
-                    ax.set_xticklabels(
-                        ["%.3g" % float(v) if re.fullmatch(r"[-+.0-9eE]+", v) else v for v in vb]
-                    )
+                    ax.set_xticklabels([short_value(v) for v in vb])
                     ax.set_xlabel(short_key(axes_info[b]["key"]))
                 else:
                     ax.set_xticks([])
                 fixed = [
-                    "%s %s" % (short_key(axes_info[c]["key"]), reference[c])
+                    "%s %s" % (short_key(axes_info[c]["key"]), short_value(reference[c]))
                     for c in range(len(axes_info))
                     if c != a and c != b
                 ]
@@ -380,8 +384,15 @@ def draw_sweep(report_dir, footer, written, sweep):
                 if fixed:
                     title += " (" + ", ".join(fixed) + ")"
                 ax.set_title(title)
+        ns = [int(r["n"]) for r in rows if r["metric"] == metric and r["grid"] and r["n"]]
+        n_text = (
+            "n/a"
+            if not ns
+            else (str(min(ns)) if min(ns) == max(ns) else "%d-%d" % (min(ns), max(ns)))
+        )
         notes = [
-            "Cell means over the trials; the other axes at the paper's setting (outlined in red)."
+            "Cell means over the trials (n = %s per cell); the other axes at the paper's setting "
+            "(outlined in red)." % n_text
         ]
         footer_lines = notes + ([footer] if footer else [])
         height, width = fig.get_figheight(), fig.get_figwidth()

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <iomanip>
 #include <map>
 #include <set>
 #include <sstream>
@@ -60,12 +61,24 @@ std::string ShortKey(const std::string& key) {
   return dot == std::string::npos ? key : key.substr(dot + 1);
 }
 
-// The grid point's values, one per axis, from its cells.csv grid string.
+// A grid value for the tables: a number to 4 significant digits ("0.5236"), other text as it is.
+std::string ShortValue(const std::string& text) {
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0') return text;
+  std::ostringstream out;
+  out << std::setprecision(4) << x;
+  return out.str();
+}
+
+// The grid point's values, one per axis, from its cells.csv grid string, for the tables.
 std::vector<std::string> PointValues(const std::string& grid) {
   std::vector<std::string> values;
   std::istringstream parts(grid);
   std::string part;
-  while (std::getline(parts, part, ';')) values.push_back(part.substr(part.find('=') + 1));
+  while (std::getline(parts, part, ';')) {
+    values.push_back(ShortValue(part.substr(part.find('=') + 1)));
+  }
   return values;
 }
 
@@ -247,7 +260,8 @@ SweepReport MakeSweepReport(const ExperimentResults& results, const SweepInfo& i
     for (const std::string& p : info.other_planners) names.push_back(PlannerName(p));
     m << "; " << Join(names, ", ") << " once per scenario and seed, without the grid";
   }
-  m << ". The paper's setting (the default config's value of each key):\n\n";
+  m << ". The axes (the tables give their values to 4 significant digits) and the paper's "
+       "setting, the default config's value of each key:\n\n";
   for (const SweepAxis& axis : info.axes) {
     m << "- `" << axis.key << "`: " << Join(axis.values, ", ")
       << "; paper: " << (axis.reference.empty() ? "not on the grid" : axis.reference) << "\n";
