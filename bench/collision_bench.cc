@@ -2,6 +2,7 @@
 // query) and of executing a trajectory with plant-contact counting, single-threaded.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -9,7 +10,10 @@
 #include <vector>
 
 #include "core/common/rng.h"
+#include "core/geometry/voxel_set.h"
+#include "core/motion/map_collision.h"
 #include "core/motion/trajectory.h"
+#include "core/motion/validity.h"
 #include "sim/execution.h"
 #include "sim/robot_collision.h"
 #include "sim/scenario.h"
@@ -50,6 +54,55 @@ void BM_StaticWorldCheck(benchmark::State& state, const std::string& scenario_fi
 BENCHMARK_CAPTURE(BM_StaticWorldCheck, scenario1, "scenarios/scenario1.yaml")
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_StaticWorldCheck, scenario3, "scenarios/scenario3.yaml")
+    ->Unit(benchmark::kMicrosecond);
+
+// One validity check as the motion planner makes it: the joint limits, the static world, then the
+// occupancy map (here the cells of every fruit's true surface, 1 cm), for joint values within 0.6
+// rad of home, where the arm works among the plants. Arg 0: each checker from q alone (each
+// computes the robot's link poses); arg 1: StateValidity::IsValid, which computes them once and
+// hands them to both checkers (CollisionChecker::InCollisionAt).
+void BM_ValidityCheck(benchmark::State& state, const std::string& scenario_file) {
+  const nbv::sim::World& world = Get(scenario_file);
+  const auto& robot = world.robot();
+  const nbv::sim::RobotCollisionChecker static_world(world);
+  std::vector<Eigen::Vector3i> cells;
+  for (const nbv::sim::Fruit* fruit : world.fruits()) {
+    for (const Eigen::Vector3d& p : fruit->surface_samples_W) {
+      cells.push_back((p / 0.01).array().floor().cast<int>().matrix());
+    }
+  }
+  const nbv::motion::MapCollisionChecker map(robot, nbv::VoxelSet::FromCells(0.01, cells));
+  nbv::motion::StateValidity validity(robot);
+  validity.Add(&static_world);
+  validity.Add(&map);
+  nbv::Rng rng(1);
+  const Eigen::VectorXd home = world.HomeJoints();
+  std::vector<Eigen::VectorXd> qs(1024, home);
+  for (auto& q : qs) {
+    for (int j = 0; j < robot.num_dofs(); ++j) {
+      q[j] =
+          std::clamp(home[j] + rng.Uniform(-0.6, 0.6), robot.lower_limit(j), robot.upper_limit(j));
+    }
+  }
+  const bool shared = state.range(0) == 1;
+  size_t i = 0, valid = 0;
+  for (auto _ : state) {
+    const Eigen::VectorXd& q = qs[i++ % qs.size()];
+    const bool ok =
+        shared ? validity.IsValid(q)
+               : validity.WithinLimits(q) && !static_world.InCollision(q) && !map.InCollision(q);
+    valid += ok;
+    benchmark::DoNotOptimize(ok);
+  }
+  state.counters["valid"] = static_cast<double>(valid) / static_cast<double>(i);
+}
+BENCHMARK_CAPTURE(BM_ValidityCheck, scenario1, "scenarios/scenario1.yaml")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ValidityCheck, scenario3, "scenarios/scenario3.yaml")
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMicrosecond);
 
 // Home to a view among the plants and back: every joint of the arm moves.
