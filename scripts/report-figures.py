@@ -396,13 +396,13 @@ def draw_sweep(report_dir, footer, written, sweep):
         ]
         footer_lines = notes + ([footer] if footer else [])
         height, width = fig.get_figheight(), fig.get_figwidth()
-        left, right = 0.55 / width, 1.0 - 0.85 / width
+        left, right = 0.55 / width, 1.0 - 1.2 / width
         bottom = (len(footer_lines) * FOOTER_LINE_IN + 0.45) / height
         top = 1.0 - 0.22 / height
         fig.subplots_adjust(
             left=left, right=right, top=top, bottom=bottom, hspace=0.75, wspace=0.55
         )
-        cax = fig.add_axes([right + 0.12 / width, bottom, 0.1 / width, top - bottom])
+        cax = fig.add_axes([right + 0.45 / width, bottom, 0.1 / width, top - bottom])
         fig.colorbar(image, cax=cax).set_label(labels.get(metric, metric))
         for i, line in enumerate(reversed(footer_lines)):
             fig.text(
