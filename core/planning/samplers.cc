@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "core/common/check.h"
+#include "core/common/radix_sort.h"
 #include "core/config/config_check.h"
 #include "core/geometry/voxel_set.h"
 #include "core/mapping/occupied_voxels.h"
@@ -28,10 +29,25 @@ bool HasNeighborInState(OccupancyMap::Cursor& cursor, const CellKey& key, CellSt
   return false;
 }
 
-std::vector<CellKey> SortedUnique(std::vector<CellKey> keys) {
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  return keys;
+// The keys in CellKey order (x, then y, then z), each once: x, y, z packed into a 48-bit word in
+// that order sort as the keys do, by a radix sort (a comparison sort of the keys was 3 % of an
+// RVP trial).
+std::vector<CellKey> SortedUnique(const std::vector<CellKey>& keys) {
+  std::vector<std::uint64_t> words;
+  words.reserve(keys.size());
+  for (const CellKey& k : keys) {
+    words.push_back((std::uint64_t{k.x} << 32) | (std::uint64_t{k.y} << 16) | k.z);
+  }
+  std::vector<std::uint64_t> scratch;
+  RadixSort48(&words, &scratch, 0);
+  words.erase(std::unique(words.begin(), words.end()), words.end());
+  std::vector<CellKey> sorted;
+  sorted.reserve(words.size());
+  for (const std::uint64_t w : words) {
+    sorted.push_back({static_cast<std::uint16_t>(w >> 32), static_cast<std::uint16_t>(w >> 16),
+                      static_cast<std::uint16_t>(w)});
+  }
+  return sorted;
 }
 
 Viewpoint MakeViewpoint(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W,
@@ -91,7 +107,7 @@ std::vector<CellKey> ContourTargets(const OccupancyMap& map,
     }
   }
   std::vector<CellKey> targets;
-  for (const CellKey& n : SortedUnique(std::move(free_neighbors))) {
+  for (const CellKey& n : SortedUnique(free_neighbors)) {
     if (!sampling_box_W.contains(map.CenterOf(n))) continue;
     // Its neighbours lie in the grown box, so the set knows every occupied one.
     for (const CellKey& m : OccupancyMap::Neighbors6(n)) {
@@ -160,7 +176,7 @@ std::vector<CellKey> RoiContourTargets(const OccupancyMap& map,
   }
   OccupancyMap::Cursor cursor(map);
   std::vector<CellKey> targets;
-  for (const CellKey& n : SortedUnique(std::move(free_neighbors))) {
+  for (const CellKey& n : SortedUnique(free_neighbors)) {
     const std::optional<mapping::CellValue> value = cursor.Find(n);
     if (!value || value->state != CellState::kFree || value->roi_log_odds > 0.0) continue;
     if (!sampling_box_W.contains(map.CenterOf(n))) continue;
@@ -214,12 +230,12 @@ std::vector<MissingSurfaceTargets> MissingSurfaceTargetCells(
       }
     }
     std::vector<CellKey> candidates;
-    for (const CellKey& fruit : SortedUnique(std::move(fruit_cells))) {
+    for (const CellKey& fruit : SortedUnique(fruit_cells)) {
       for (const CellKey& n : OccupancyMap::Neighbors6(fruit)) candidates.push_back(n);
     }
     MissingSurfaceTargets entry;
     entry.shape_index = static_cast<int>(s);
-    for (const CellKey& n : SortedUnique(std::move(candidates))) {
+    for (const CellKey& n : SortedUnique(candidates)) {
       if (cursor.State(n) == CellState::kFree) entry.targets.push_back(n);
     }
     if (!entry.targets.empty()) result.push_back(std::move(entry));

@@ -1,25 +1,11 @@
 #include "core/mapping/internal/morton.h"
 
-#include <algorithm>
-#include <cstddef>
-#include <utility>
+#include "core/common/radix_sort.h"
 
 namespace nbv::mapping::internal {
 
 void RadixSortByMorton(std::vector<std::uint64_t>* words, std::vector<std::uint64_t>* scratch) {
-  constexpr int kDigitBits = 12;
-  constexpr size_t kBuckets = size_t{1} << kDigitBits;
-  scratch->resize(words->size());
-  std::vector<size_t> counts(kBuckets);
-  for (int pass = 0; pass < 4; ++pass) {
-    const int shift = kKindBits + pass * kDigitBits;
-    std::fill(counts.begin(), counts.end(), 0);
-    for (const std::uint64_t w : *words) ++counts[(w >> shift) & (kBuckets - 1)];
-    size_t sum = 0;
-    for (size_t& c : counts) sum += std::exchange(c, sum);
-    for (const std::uint64_t w : *words) (*scratch)[counts[(w >> shift) & (kBuckets - 1)]++] = w;
-    words->swap(*scratch);
-  }
+  RadixSort48(words, scratch, kKindBits);
 }
 
 }  // namespace nbv::mapping::internal

@@ -1,0 +1,53 @@
+#include "core/common/radix_sort.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "core/common/rng.h"
+
+namespace nbv {
+namespace {
+
+constexpr std::uint64_t kField = (std::uint64_t{1} << 48) - 1;
+
+// Random words with few distinct fields (ties, to see stability) and random bits outside them.
+std::vector<std::uint64_t> RandomWords(int first_bit, size_t n) {
+  Rng rng(7);
+  std::vector<std::uint64_t> words;
+  for (size_t i = 0; i < n; ++i) {
+    const std::uint64_t field = rng.UniformIndex(300) * 0x9e3779b97f4aull & kField;
+    const std::uint64_t other = rng.UniformIndex(1u << 16);
+    const std::uint64_t low = first_bit > 0 ? other & ((std::uint64_t{1} << first_bit) - 1) : 0;
+    const std::uint64_t high = first_bit + 48 < 64 ? other << (first_bit + 48) : 0;
+    words.push_back((field << first_bit) | low | high);
+  }
+  return words;
+}
+
+TEST(RadixSort48Test, SortsStablyByTheFieldAsAComparisonSortDoes) {
+  for (const int first_bit : {0, 2, 16}) {
+    std::vector<std::uint64_t> words = RandomWords(first_bit, 5000);
+    std::vector<std::uint64_t> expected = words;
+    std::stable_sort(expected.begin(), expected.end(), [&](std::uint64_t a, std::uint64_t b) {
+      return ((a >> first_bit) & kField) < ((b >> first_bit) & kField);
+    });
+    std::vector<std::uint64_t> scratch;
+    RadixSort48(&words, &scratch, first_bit);
+    EXPECT_EQ(words, expected) << "field at bit " << first_bit;
+  }
+}
+
+TEST(RadixSort48Test, EmptyAndSingleWordsAreSorted) {
+  std::vector<std::uint64_t> empty, scratch;
+  RadixSort48(&empty, &scratch, 0);
+  EXPECT_TRUE(empty.empty());
+  std::vector<std::uint64_t> one = {42};
+  RadixSort48(&one, &scratch, 0);
+  EXPECT_EQ(one, std::vector<std::uint64_t>{42});
+}
+
+}  // namespace
+}  // namespace nbv
