@@ -13,8 +13,10 @@
 # RVP+VPD) + RVP once, x 5 seeds = 365 trials of the full 120 s budget. With 5 seeds the smallest
 # one-sided Mann-Whitney p of a grid point against the paper's setting is 1/252 = 0.004, and its
 # Holm adjustment over the 35 other grid points 0.14: the sweep shows where a setting looks
-# better, not a significant win; add seeds for that. The measured wall time is in
-# results/vpd_sweep/performance.md (python3 scripts/run-stats.py results/vpd_sweep).
+# better, not a significant win; add seeds for that. Measured on the 2-core development machine
+# with -j 2: 67 min of wall time (133 trial-minutes; trials 2-47 s, the far corner's end after a
+# few views), partly sharing the cores with builds; results/vpd_sweep/performance.md
+# (python3 scripts/run-stats.py results/vpd_sweep) has the per-cell figures.
 #   nbvsc run experiments/vpd_sweep.yaml -j 2 --out out/vpd_sweep && nbvsc report out/vpd_sweep
 name: vpd_sweep
 description: >-
