@@ -190,6 +190,12 @@ def layout(fig, footer_lines, top_in):
     bottom = (len(footer_lines) * FOOTER_LINE_IN + 0.04) / height
     top = 1.0 - top_in / height
     fig.tight_layout(rect=(0.0, bottom, 1.0, top), pad=0.3, h_pad=0.6, w_pad=0.6)
+    draw_footer(fig, footer_lines)
+
+
+def draw_footer(fig, footer_lines):
+    """The footer lines at the bottom of the figure, the last one lowest."""
+    height = fig.get_figheight()
     for i, line in enumerate(reversed(footer_lines)):
         fig.text(
             0.5,
@@ -404,16 +410,7 @@ def draw_sweep(report_dir, footer, written, sweep):
         )
         cax = fig.add_axes([right + 0.45 / width, bottom, 0.1 / width, top - bottom])
         fig.colorbar(image, cax=cax).set_label(labels.get(metric, metric))
-        for i, line in enumerate(reversed(footer_lines)):
-            fig.text(
-                0.5,
-                (0.02 + i * FOOTER_LINE_IN) / height,
-                line,
-                ha="center",
-                va="bottom",
-                fontsize=FOOTER_FONT_PT,
-                color="0.45",
-            )
+        draw_footer(fig, footer_lines)
         save(fig, report_dir, "sweep_" + metric, written)
 
 

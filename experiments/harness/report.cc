@@ -27,7 +27,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr char kReference[] = "nbvsc";
-constexpr double kAlpha = 0.05;
 
 double OrNaN(const std::optional<double>& v) { return v ? *v : kNaN; }
 
@@ -256,12 +255,7 @@ std::vector<TestRow> MakeTests(const Cells& cells) {
           row.planner = kReference;
           row.baseline = baseline;
           row.alternative = metric.better == Better::kHigher ? "greater" : "less";
-          row.n_x = mw.n_x;
-          row.n_y = mw.n_y;
-          row.u = mw.u;
-          row.p = mw.p_value;
-          row.exact = mw.exact;
-          row.significant = mw.p_value < kAlpha;
+          SetTestResult(mw, &row);
           family.push_back(row);
         }
       }
@@ -724,7 +718,7 @@ std::vector<FindingRow> MakeFindings(const Lookup& lookup, const Cells& cells) {
         e += (e.empty() ? "" : "; ") + scenario_short(s) + " vs " + PlannerName(b) + ": " +
              Versus(MeanOf(lookup, "detected", s, "nbvsc"), MeanOf(lookup, "detected", s, b), 1) +
              ", p(fewer) = " + PValueText(fewer.p_value);
-        ok = ok && fewer.valid && fewer.p_value >= kAlpha;
+        ok = ok && fewer.valid && fewer.p_value >= kSignificanceLevel;
       }
     }
     add(claims[6],

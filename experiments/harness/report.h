@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/config/archive.h"
+#include "core/metrics/statistics.h"
 #include "experiments/harness/experiment.h"
 #include "experiments/harness/records.h"
 #include "experiments/harness/runner.h"
@@ -346,6 +347,21 @@ struct SweepTestRow {
     a->Visit("best", &best);
   }
 };
+
+// The level below which the report marks a p-value significant (unadjusted, as the paper does).
+inline constexpr double kSignificanceLevel = 0.05;
+
+// Copies a one-sided Mann-Whitney result into a test row (TestRow, SweepTestRow); significant is
+// p < kSignificanceLevel.
+template <typename Row>
+void SetTestResult(const metrics::MannWhitneyResult& mw, Row* row) {
+  row->n_x = mw.n_x;
+  row->n_y = mw.n_y;
+  row->u = mw.u;
+  row->p = mw.p_value;
+  row->exact = mw.exact;
+  row->significant = mw.p_value < kSignificanceLevel;
+}
 
 // The metrics a sweep's section reports, in order.
 const std::vector<std::string>& SweepMetrics();

@@ -20,8 +20,6 @@
 namespace nbv::harness {
 namespace {
 
-constexpr double kAlpha = 0.05;
-
 // The default trial config's value at a dotted key, as text; "" when the key names no value.
 std::string DefaultValue(const std::string& key) {
   static const nlohmann::json defaults = nlohmann::json::parse(config::ToJson(TrialConfig{}));
@@ -205,12 +203,7 @@ SweepReport MakeSweepReport(const ExperimentResults& results, const SweepInfo& i
               const metrics::MannWhitneyResult mw = metrics::MannWhitney(
                   values(scenario, planner, grid, metric_name), reference, alternative);
               if (!mw.valid) continue;
-              row.n_x = mw.n_x;
-              row.n_y = mw.n_y;
-              row.u = mw.u;
-              row.p = mw.p_value;
-              row.exact = mw.exact;
-              row.significant = mw.p_value < kAlpha;
+              SetTestResult(mw, &row);
             } else {
               row.n_x = row.n_y = c->second->n;
             }
