@@ -525,6 +525,10 @@ TEST(SweepReportTest, TheShareVpdDroppedSumsTheViewsAndIsAbsentForRvp) {
       EXPECT_TRUE(std::isnan(share)) << "RVP has no VpD";
     } else if (t.spec.grid[0] == "planner.vpd.min_vpd=0.3") {
       EXPECT_NEAR(share, 80.0, 1e-12) << "80 of 100 checked";
+    } else if (t.spec.grid[0] == "planner.vpd.min_vpd=0.1") {
+      EXPECT_NEAR(share, 25.0, 1e-12) << "25 of 100 checked";
+    } else {
+      EXPECT_NEAR(share, 0.0, 1e-12) << "none of 100 checked";
     }
   }
 }

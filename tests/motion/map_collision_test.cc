@@ -123,6 +123,17 @@ bool BruteForceCollides(const RobotModel& robot, const std::vector<Eigen::Vector
   return false;
 }
 
+// 200 cells drawn uniformly from x, y in [-0.9, 0.9) m and z in [0, 1.8) m around the arm.
+std::vector<Eigen::Vector3i> RandomCells(Rng& rng) {
+  std::vector<Eigen::Vector3i> cells;
+  for (int n = 0; n < 200; ++n) {
+    cells.emplace_back(static_cast<int>(std::floor(rng.Uniform(-90, 90))),
+                       static_cast<int>(std::floor(rng.Uniform(-90, 90))),
+                       static_cast<int>(std::floor(rng.Uniform(0, 180))));
+  }
+  return cells;
+}
+
 // --- Tests -----------------------------------------------------------------------------------
 
 TEST(MapCollisionTest, NameIsOccupancyMap) {
@@ -269,12 +280,7 @@ TEST(MapCollisionTest, AgreesWithBruteForceOnRandomCellsAndJoints) {
   for (const double padding : {0.0, 0.03}) {
     int num_colliding = 0;
     for (int trial = 0; trial < 150; ++trial) {
-      std::vector<Eigen::Vector3i> cells;
-      for (int n = 0; n < 200; ++n) {
-        cells.emplace_back(static_cast<int>(std::floor(rng.Uniform(-90, 90))),
-                           static_cast<int>(std::floor(rng.Uniform(-90, 90))),
-                           static_cast<int>(std::floor(rng.Uniform(0, 180))));
-      }
+      const std::vector<Eigen::Vector3i> cells = RandomCells(rng);
       const Eigen::VectorXd q = RandomJoints(StaticArm(), rng);
       const bool expected = BruteForceCollides(StaticArm(), cells, q, padding);
       ASSERT_EQ(CollidesWith(StaticArm(), cells, q, padding), expected)
@@ -292,12 +298,7 @@ TEST(MapCollisionTest, GivenLinkPosesGiveTheSameAnswerAsTheJoints) {
   Rng rng(8);
   int num_colliding = 0;
   for (int trial = 0; trial < 150; ++trial) {
-    std::vector<Eigen::Vector3i> cells;
-    for (int n = 0; n < 200; ++n) {
-      cells.emplace_back(static_cast<int>(std::floor(rng.Uniform(-90, 90))),
-                         static_cast<int>(std::floor(rng.Uniform(-90, 90))),
-                         static_cast<int>(std::floor(rng.Uniform(0, 180))));
-    }
+    const std::vector<Eigen::Vector3i> cells = RandomCells(rng);
     const MapCollisionChecker checker(StaticArm(), VoxelSet::FromCells(kResolutionM, cells),
                                       EveryCell());
     ASSERT_TRUE(checker.UsesLinkPoses());
