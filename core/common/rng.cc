@@ -19,8 +19,11 @@ std::uint64_t RotateLeft(std::uint64_t x, int k) { return (x << k) | (x >> (64 -
 }  // namespace
 
 std::uint64_t StableHash(std::string_view text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : text) {
+  return StableHashAppend(0xcbf29ce484222325ULL, text);
+}
+
+std::uint64_t StableHashAppend(std::uint64_t h, std::string_view bytes) {
+  for (const char c : bytes) {
     h ^= static_cast<unsigned char>(c);
     h *= 0x100000001b3ULL;
   }

@@ -7,6 +7,9 @@ namespace nbv {
 
 // Stable 64-bit hash (FNV-1a) of a name, identical on every platform and build.
 std::uint64_t StableHash(std::string_view text);
+// FNV-1a continued from the hash `h` of the bytes before: StableHash(a + b) ==
+// StableHashAppend(StableHash(a), b), for hashing data piece by piece.
+std::uint64_t StableHashAppend(std::uint64_t h, std::string_view bytes);
 
 // Seed of a component derived from the trial seed and the component's name, so that adding a
 // random draw in one component never shifts the numbers of another.

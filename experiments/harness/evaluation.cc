@@ -1,7 +1,20 @@
 #include "experiments/harness/evaluation.h"
 
+#include <cinttypes>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string_view>
+
+#include "core/common/rng.h"
+#include "core/config/json_archive.h"
 #include "core/metrics/chamfer.h"
 #include "core/metrics/matching.h"
+#include "experiments/harness/atomic_file.h"
+#include "experiments/harness/provenance.h"
 #include "experiments/harness/records.h"
 
 namespace nbv::harness {
@@ -11,21 +24,149 @@ const std::vector<double>& FScoreThresholdsMm() {
   return thresholds;
 }
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// What one fruit's cache record holds: the fit's outcome and shape, as the doubles' bytes.
+struct CachedFit {
+  std::int32_t id = 0;
+  std::int32_t outcome = 0;
+  double values[21] = {};  // a, b, c, e1, e2, then T_W_S's 4x4 matrix, column-major
+};
+constexpr char kTruthCacheMagic[] = "nbvsc truth cache 1\n";
+
+template <typename T>
+std::string_view BytesOf(const T* data, size_t count) {
+  return {reinterpret_cast<const char*>(data), count * sizeof(T)};
+}
+
+// The cache key of the fits of `world`'s fruits with `fit_config`, as 16 hex digits.
+std::string TruthCacheKey(const sim::World& world, const completion::FitConfig& fit_config) {
+  std::uint64_t h = StableHash(BuildFingerprint());
+  h = StableHashAppend(h, config::ToJson(fit_config, 0));
+  for (const sim::Fruit* fruit : world.fruits()) {
+    const std::uint64_t n = fruit->surface_samples_W.size();
+    h = StableHashAppend(h, BytesOf(&fruit->id, 1));
+    h = StableHashAppend(h, BytesOf(fruit->center_W.data(), 3));
+    h = StableHashAppend(h, BytesOf(&n, 1));
+    for (const Eigen::Vector3d& p : fruit->surface_samples_W) {
+      h = StableHashAppend(h, BytesOf(p.data(), 3));
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016" PRIx64, h);
+  return hex;
+}
+
+CachedFit ToRecord(const FruitTruth& t) {
+  CachedFit r;
+  r.id = t.id;
+  r.outcome = static_cast<std::int32_t>(t.fit_outcome);
+  const Superellipsoid& s = t.fitted;
+  double* v = r.values;
+  for (int i = 0; i < 3; ++i) *v++ = s.semi_axes_m[i];
+  *v++ = s.e1;
+  *v++ = s.e2;
+  for (int i = 0; i < 16; ++i) *v++ = s.T_W_S.matrix().data()[i];
+  return r;
+}
+
+// The fits in `path` when it holds exactly the records of these fruits, in order.
+std::optional<std::vector<CachedFit>> ReadTruthCache(const std::string& path,
+                                                     const sim::World& world) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t header = sizeof(kTruthCacheMagic) - 1;
+  const size_t n = world.fruits().size();
+  if (text.size() != header + n * sizeof(CachedFit) ||
+      text.compare(0, header, kTruthCacheMagic) != 0) {
+    return std::nullopt;
+  }
+  std::vector<CachedFit> records(n);
+  std::memcpy(records.data(), text.data() + header, n * sizeof(CachedFit));
+  for (size_t i = 0; i < n; ++i) {
+    const CachedFit& r = records[i];
+    if (r.id != world.fruits()[i]->id || r.outcome < 0 ||
+        r.outcome > static_cast<std::int32_t>(completion::FitOutcome::kInvalidInput)) {
+      return std::nullopt;
+    }
+  }
+  return records;
+}
+
+// Writes the records atomically; an error message, or "" on success.
+std::string WriteTruthCache(const std::string& cache_dir, const std::string& path,
+                            const std::vector<CachedFit>& records) {
+  try {
+    std::error_code error;
+    fs::create_directories(cache_dir, error);
+    if (error) return cache_dir + ": cannot create the folder: " + error.message();
+    const fs::path ignore = fs::path(cache_dir) / ".gitignore";
+    if (!fs::exists(ignore)) WriteTextFile(ignore.string(), "# nbvsc's cache of derived data\n*\n");
+    std::string bytes(kTruthCacheMagic, sizeof(kTruthCacheMagic) - 1);
+    bytes.append(BytesOf(records.data(), records.size()));
+    WriteTextFile(path, bytes);
+    return "";
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+
+FruitTruth TruthOf(const sim::Fruit& fruit) {
+  FruitTruth t;
+  t.id = fruit.id;
+  t.center_W = fruit.center_W;
+  t.mesh_volume_m3 = fruit.volume_m3;
+  t.surface_samples_W = &fruit.surface_samples_W;
+  return t;
+}
+
+}  // namespace
+
 std::vector<FruitTruth> MakeFruitTruth(const sim::World& world,
-                                       const completion::FitConfig& fit_config) {
+                                       const completion::FitConfig& fit_config,
+                                       const std::string& cache_dir, TruthCacheUse* use) {
+  TruthCacheUse local;
+  TruthCacheUse& u = use != nullptr ? *use : local;
+  u = TruthCacheUse{};
+  if (!cache_dir.empty() && !BuildFingerprint().empty()) {
+    u.path =
+        (fs::path(cache_dir) / ("truth-" + TruthCacheKey(world, fit_config) + ".bin")).string();
+  }
+  if (!u.path.empty()) {
+    if (const auto records = ReadTruthCache(u.path, world)) {
+      std::vector<FruitTruth> truth;
+      for (size_t i = 0; i < records->size(); ++i) {
+        FruitTruth t = TruthOf(*world.fruits()[i]);
+        const double* v = (*records)[i].values;
+        for (int k = 0; k < 3; ++k) t.fitted.semi_axes_m[k] = *v++;
+        t.fitted.e1 = *v++;
+        t.fitted.e2 = *v++;
+        for (int k = 0; k < 16; ++k) t.fitted.T_W_S.matrix().data()[k] = *v++;
+        t.fit_outcome = static_cast<completion::FitOutcome>((*records)[i].outcome);
+        t.fitted_volume_m3 = t.fitted.Volume();
+        truth.push_back(std::move(t));
+      }
+      u.hit = true;
+      return truth;
+    }
+  }
   std::vector<FruitTruth> truth;
   for (const sim::Fruit* fruit : world.fruits()) {
-    FruitTruth t;
-    t.id = fruit->id;
-    t.center_W = fruit->center_W;
-    t.mesh_volume_m3 = fruit->volume_m3;
-    t.surface_samples_W = &fruit->surface_samples_W;
+    FruitTruth t = TruthOf(*fruit);
     const completion::FitResult fit =
         completion::FitSuperellipsoid(fruit->surface_samples_W, fruit->center_W, fit_config);
     t.fitted = fit.shape;
     t.fit_outcome = fit.outcome;
     t.fitted_volume_m3 = fit.shape.Volume();
     truth.push_back(std::move(t));
+  }
+  if (!u.path.empty()) {
+    std::vector<CachedFit> records;
+    for (const FruitTruth& t : truth) records.push_back(ToRecord(t));
+    u.warning = WriteTruthCache(cache_dir, u.path, records);
   }
   return truth;
 }

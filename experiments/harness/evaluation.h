@@ -28,9 +28,27 @@ struct FruitTruth {
   const std::vector<Eigen::Vector3d>* surface_samples_W = nullptr;  // owned by the world
 };
 
+// How MakeFruitTruth used its cache.
+struct TruthCacheUse {
+  std::string path;     // the cache file of these fits; empty without a cache
+  bool hit = false;     // the fits were read from it
+  std::string warning;  // why the cache could not be read or written (the fits are unaffected)
+};
+
 // Fits the ground-truth superellipsoids of every fruit of `world` (once per world).
+//
+// With a cache_dir, the fits are first looked for in cache_dir/truth-<key>.bin and written there
+// after fitting (atomically; the folder is created, with a .gitignore that ignores it). The key
+// hashes the build (BuildFingerprint) and every input of the fits: the fit config and each
+// fruit's id, centre and surface samples. So the trials of an experiment fit their scenario's
+// fruits once per build instead of once per trial, with bit-identical results (Ceres is
+// deterministic; the file holds the doubles' bytes). A file that does not read back as the fits
+// of these fruits is ignored and rewritten; a cache that cannot be written only sets
+// use->warning. No cache when cache_dir is empty or the build has no fingerprint.
 std::vector<FruitTruth> MakeFruitTruth(const sim::World& world,
-                                       const completion::FitConfig& fit_config);
+                                       const completion::FitConfig& fit_config,
+                                       const std::string& cache_dir = "",
+                                       TruthCacheUse* use = nullptr);
 
 // One detected fruit: a fitted shape and the reconstructed surface points it was fitted to.
 struct Detection {

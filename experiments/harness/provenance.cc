@@ -1,15 +1,22 @@
 #include "experiments/harness/provenance.h"
 
 #include <ceres/version.h>
+#include <link.h>
 #include <mujoco/mujoco.h>
 #include <ompl/config.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/utsname.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
+#include <cinttypes>
 #include <climits>
+#include <cstdio>
 #include <fstream>
+#include <iterator>
+
+#include "core/common/rng.h"
 
 // Set for this file by experiments/harness/CMakeLists.txt.
 #if !defined(NBV_GIT_REVISION) || !defined(NBV_GIT_DIRTY) || !defined(NBV_BUILD_TYPE) || \
@@ -66,7 +73,38 @@ std::string Os() {
   return std::string(u.sysname) + " " + u.release + " " + u.machine;
 }
 
+// Appends "path size mtime" of every shared object this process has loaded, in load order.
+int AppendLoadedObject(dl_phdr_info* info, size_t, void* data) {
+  auto* out = static_cast<std::string*>(data);
+  const std::string name = info->dlpi_name == nullptr ? "" : info->dlpi_name;
+  if (name.empty()) return 0;  // the executable itself
+  struct stat st {};
+  *out += name;
+  if (stat(name.c_str(), &st) == 0) {
+    *out += " " + std::to_string(st.st_size) + " " + std::to_string(st.st_mtim.tv_sec) + "." +
+            std::to_string(st.st_mtim.tv_nsec);
+  }
+  *out += "\n";
+  return 0;
+}
+
+std::string ComputeBuildFingerprint() {
+  std::ifstream exe("/proc/self/exe", std::ios::binary);
+  if (!exe) return "";
+  std::string material((std::istreambuf_iterator<char>(exe)), std::istreambuf_iterator<char>());
+  if (material.empty()) return "";
+  dl_iterate_phdr(AppendLoadedObject, &material);
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016" PRIx64, StableHash(material));
+  return hex;
+}
+
 }  // namespace
+
+const std::string& BuildFingerprint() {
+  static const std::string fingerprint = ComputeBuildFingerprint();
+  return fingerprint;
+}
 
 Provenance GatherProvenance() {
   Provenance p;

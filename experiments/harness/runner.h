@@ -18,6 +18,7 @@
 //   DIR/trials/<id>/         the trial's outputs (views.csv, fruits.csv, shapes.csv, PLYs,
 //                            summary.json last), its stdout.log and stderr.log, and run.json,
 //                            what the runner saw of the child process
+//   DIR/cache/               the trials' shared derived data (the ground truth's fits)
 
 namespace nbv::harness {
 

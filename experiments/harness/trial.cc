@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <stdexcept>
 #include <unordered_map>
@@ -153,7 +154,12 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
   std::unique_ptr<ViewPipeline> pipeline;
   try {
     world = sim::World::Create(scenario);
-    pipeline = std::make_unique<ViewPipeline>(*world, config.reconstruction, config.self_filter);
+    pipeline = std::make_unique<ViewPipeline>(*world, config.reconstruction, config.self_filter,
+                                              options.truth_cache_dir);
+    if (!pipeline->truth_cache().warning.empty()) {
+      std::cerr << "warning: the ground truth's fits were not cached: "
+                << pipeline->truth_cache().warning << "\n";
+    }
     summary.renderer = pipeline->renderer().Description();
     const Reconstruction& reconstruction = pipeline->reconstruction();
     ArmMotion arm(*world, config.motion);

@@ -57,6 +57,9 @@ struct TrialOptions {
   std::string scenario_path;
   std::string trial_id;
   std::string config_hash;
+  // Where the ground truth's fits are cached across trials (MakeFruitTruth); empty for none.
+  // `nbvsc run-trial` uses DIR/cache of its experiment folder.
+  std::string truth_cache_dir;
   TrialFault fault;
 };
 

@@ -7,12 +7,13 @@
 namespace nbv::harness {
 
 ViewPipeline::ViewPipeline(const sim::World& world, const ReconstructionConfig& reconstruction,
-                           const motion::SelfFilterConfig& self_filter)
+                           const motion::SelfFilterConfig& self_filter,
+                           const std::string& truth_cache_dir)
     : world_(world),
       renderer_(sim::Renderer::Create(world)),
       sensor_(world, *renderer_),
       self_filter_(world.robot(), self_filter),
-      truth_(MakeFruitTruth(world, reconstruction.completion.fit)),
+      truth_(MakeFruitTruth(world, reconstruction.completion.fit, truth_cache_dir, &truth_cache_)),
       reconstruction_(reconstruction),
       occupancy_from_ideal_depth_(reconstruction.occupancy_from_ideal_depth) {}
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -33,9 +34,11 @@ struct SensedView {
 // ground truth.
 class ViewPipeline {
  public:
-  // The world must outlive the pipeline; creates the renderer (one per process).
+  // The world must outlive the pipeline; creates the renderer (one per process). The ground
+  // truth's fits go through truth_cache_dir when it is not empty (MakeFruitTruth).
   ViewPipeline(const sim::World& world, const ReconstructionConfig& reconstruction,
-               const motion::SelfFilterConfig& self_filter);
+               const motion::SelfFilterConfig& self_filter,
+               const std::string& truth_cache_dir = "");
 
   // The robot stands at joints q (rendered there and filtered there); the camera at T_W_C, which
   // is the wrist camera's pose at q in a trial and a free-flying pose in `reconstruct`.
@@ -44,6 +47,7 @@ class ViewPipeline {
 
   const Reconstruction& reconstruction() const { return reconstruction_; }
   const std::vector<FruitTruth>& truth() const { return truth_; }
+  const TruthCacheUse& truth_cache() const { return truth_cache_; }
   // The evaluation after the latest view (empty before the first).
   const Evaluation& evaluation() const { return evaluation_; }
   sim::Renderer& renderer() { return *renderer_; }
@@ -53,6 +57,7 @@ class ViewPipeline {
   std::unique_ptr<sim::Renderer> renderer_;
   sim::RgbdSensor sensor_;
   motion::SelfFilter self_filter_;
+  TruthCacheUse truth_cache_;
   std::vector<FruitTruth> truth_;
   Reconstruction reconstruction_;
   bool occupancy_from_ideal_depth_;

@@ -68,6 +68,11 @@ TEST(RngTest, StableHashIsFnv1a) {
   EXPECT_EQ(StableHash("a"), 0xaf63dc4c8601ec8cULL);
 }
 
+TEST(RngTest, StableHashAppendContinuesTheHashOfTheBytesBefore) {
+  EXPECT_EQ(StableHashAppend(StableHash("foo"), "bar"), StableHash("foobar"));
+  EXPECT_EQ(StableHashAppend(StableHash("foobar"), ""), StableHash("foobar"));
+}
+
 // Golden values: the first outputs for seed 42, computed once and checked against an independent
 // implementation of SplitMix64, xoshiro256** and FNV-1a. A change here changes every trial's
 // random draws, so it must be deliberate (and break result comparisons across versions).
