@@ -13,6 +13,7 @@
 #include <cinttypes>
 #include <climits>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 
@@ -73,15 +74,53 @@ std::string Os() {
   return std::string(u.sysname) + " " + u.release + " " + u.machine;
 }
 
-// Appends "path size mtime" of every shared object this process has loaded, in load order.
+// The GNU build ID of a loaded object (the linker's hash of its contents) in hex, or "".
+std::string BuildId(const dl_phdr_info& info) {
+  for (int i = 0; i < info.dlpi_phnum; ++i) {
+    const ElfW(Phdr)& segment = info.dlpi_phdr[i];
+    if (segment.p_type != PT_NOTE) continue;
+    const char* p = reinterpret_cast<const char*>(info.dlpi_addr + segment.p_vaddr);
+    const char* end = p + segment.p_memsz;
+    while (p + sizeof(ElfW(Nhdr)) <= end) {
+      const auto* note = reinterpret_cast<const ElfW(Nhdr)*>(p);
+      const char* name = p + sizeof(ElfW(Nhdr));
+      const char* desc = name + ((note->n_namesz + 3) & ~3u);
+      if (desc + note->n_descsz > end) break;
+      if (note->n_type == NT_GNU_BUILD_ID && note->n_namesz == 4 &&
+          std::memcmp(name, "GNU", 4) == 0) {
+        std::string hex;
+        char byte[3];
+        for (unsigned j = 0; j < note->n_descsz; ++j) {
+          std::snprintf(byte, sizeof(byte), "%02x", static_cast<unsigned char>(desc[j]));
+          hex += byte;
+        }
+        return hex;
+      }
+      p = desc + ((note->n_descsz + 3) & ~3u);
+    }
+  }
+  return "";
+}
+
+// Appends a line per loaded object, in load order: its path and build ID; without a build ID,
+// the executable's bytes, or a library's size and modification time.
 int AppendLoadedObject(dl_phdr_info* info, size_t, void* data) {
   auto* out = static_cast<std::string*>(data);
   const std::string name = info->dlpi_name == nullptr ? "" : info->dlpi_name;
-  if (name.empty()) return 0;  // the executable itself
-  struct stat st {};
-  *out += name;
-  if (stat(name.c_str(), &st) == 0) {
-    *out += " " + std::to_string(st.st_size) + " " + std::to_string(st.st_mtim.tv_sec) + "." +
+  const std::string id = BuildId(*info);
+  *out += (name.empty() ? "executable" : name) + " ";
+  if (!id.empty()) {
+    *out += id;
+  } else if (name.empty()) {
+    std::ifstream exe("/proc/self/exe", std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(exe)),
+                            std::istreambuf_iterator<char>());
+    if (bytes.empty()) return 1;  // nothing identifies the executable: no fingerprint
+    char hex[17];
+    std::snprintf(hex, sizeof(hex), "%016" PRIx64, StableHash(bytes));
+    *out += hex;
+  } else if (struct stat st{}; stat(name.c_str(), &st) == 0) {
+    *out += std::to_string(st.st_size) + " " + std::to_string(st.st_mtim.tv_sec) + "." +
             std::to_string(st.st_mtim.tv_nsec);
   }
   *out += "\n";
@@ -89,11 +128,8 @@ int AppendLoadedObject(dl_phdr_info* info, size_t, void* data) {
 }
 
 std::string ComputeBuildFingerprint() {
-  std::ifstream exe("/proc/self/exe", std::ios::binary);
-  if (!exe) return "";
-  std::string material((std::istreambuf_iterator<char>(exe)), std::istreambuf_iterator<char>());
-  if (material.empty()) return "";
-  dl_iterate_phdr(AppendLoadedObject, &material);
+  std::string material;
+  if (dl_iterate_phdr(AppendLoadedObject, &material) != 0) return "";
   char hex[17];
   std::snprintf(hex, sizeof(hex), "%016" PRIx64, StableHash(material));
   return hex;

@@ -62,10 +62,12 @@ struct Provenance {
 // be found is "unknown".
 Provenance GatherProvenance();
 
-// What this process computes with, as 16 hex digits: a hash of the executable's bytes and of the
-// path, size and modification time of every shared object it has loaded. Processes with the same
-// fingerprint compute the same results from the same inputs; a rebuild or a library upgrade
-// changes it. Empty when the executable cannot be read. Computed once per process.
+// What this process computes with, as 16 hex digits: a hash of the GNU build ID (the linker's
+// hash of the file's contents) of the executable and of every shared object it has loaded;
+// without one, of the executable's bytes, or of a library's size and modification time.
+// Processes with the same fingerprint compute the same results from the same inputs; a rebuild
+// or a library upgrade changes it. Empty when nothing identifies the executable. Computed once
+// per process.
 const std::string& BuildFingerprint();
 
 // The peak resident set size of this process so far (getrusage ru_maxrss), in MiB.
