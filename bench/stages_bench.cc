@@ -30,6 +30,7 @@
 #include "core/motion/self_filter.h"
 #include "core/perception/depth_to_cloud.h"
 #include "core/perception/fruit_mask.h"
+#include "core/perception/outlier_filter.h"
 #include "core/planning/planner.h"
 #include "core/planning/planner_config.h"
 #include "core/planning/planners.h"
@@ -237,6 +238,21 @@ void BM_ObstacleSnapshot(benchmark::State& state) {
   state.counters["cleared"] = cleared;
 }
 BENCHMARK(BM_ObstacleSnapshot)->Unit(benchmark::kMillisecond);
+
+// The statistical outlier filter Reconstruction::AddView runs on the next view's fruit points
+// before the TSDF (a k-nearest-neighbour query per point), with the trial's default settings.
+void BM_FruitOutlierFilter(benchmark::State& state) {
+  Fixture& f = Get();
+  const nbv::perception::StatisticalOutlierConfig config =
+      harness::ReconstructionConfig{}.fruit_outlier_filter;
+  size_t kept = 0;
+  for (auto _ : state) {
+    kept = nbv::perception::StatisticalOutlierFilter(f.next_fruit_W, config).size();
+  }
+  state.counters["fruit_points"] = static_cast<double>(f.next_fruit_W.size());
+  state.counters["kept"] = static_cast<double>(kept);
+}
+BENCHMARK(BM_FruitOutlierFilter)->Unit(benchmark::kMillisecond);
 
 // Integrating the next view's fruit points into the recorded TSDF, as Reconstruction::AddView
 // does (fruit points only). The TSDF is copied before each integration with the timer paused.
