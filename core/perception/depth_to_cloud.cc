@@ -23,12 +23,25 @@ PointCloud DepthToCloud(const DepthImage& depth, const Intrinsics& intrinsics, c
                   "fruit mask must be one-channel and the size of the depth image");
   }
 
+  // z > 0 as well: 0 marks an invalid pixel even when min_range_m is 0.
+  const auto valid = [&](float z) {
+    return std::isfinite(z) && z > 0.0f && z >= min_range_m && z <= max_range_m;
+  };
+  // The points counted first, so that each vector is allocated once at its size: grown point by
+  // point, a cloud's vectors doubled up to twice its size, and the old and the new buffer were
+  // both alive at the last doubling (heaptrack: the peak of a scenario-3 trial's heap fell there).
+  size_t count = 0;
+  for (int v = 0; v < depth.height(); ++v) {
+    for (int u = 0; u < depth.width(); ++u) count += valid(depth.at(u, v)) ? 1 : 0;
+  }
   PointCloud cloud_W;
+  cloud_W.points.reserve(count);
+  if (rgb != nullptr) cloud_W.colors.reserve(count);
+  if (fruit_mask != nullptr) cloud_W.is_fruit.reserve(count);
   for (int v = 0; v < depth.height(); ++v) {
     for (int u = 0; u < depth.width(); ++u) {
       const float z = depth.at(u, v);
-      // z > 0 as well: 0 marks an invalid pixel even when min_range_m is 0.
-      if (!std::isfinite(z) || !(z > 0.0f) || z < min_range_m || z > max_range_m) continue;
+      if (!valid(z)) continue;
       const Eigen::Vector3d p_C = static_cast<double>(z) * intrinsics.Unproject(u, v);
       cloud_W.points.push_back(T_W_C * p_C);
       if (rgb != nullptr) {
