@@ -3,7 +3,7 @@
 median / max) and peak memory (max), from the runner's status.csv, plus the totals and, from
 invocations.csv, the wall time of the runner invocations that ran them; then, per cell, the
 median per view of each stage's wall time (the `_ms` columns of the trials' views.csv) and their
-share of the trials' wall time.
+share of the trials' wall time, and each `_ms` column summed over all complete trials.
 
 usage: run-stats.py DIR   (the --out folder of `nbvsc run`)
 """
@@ -77,6 +77,12 @@ def print_stages(out_dir, rows):
         cell["wall"] += summary["wall_time_s"]
     if not per_cell:
         return
+    sums = {}
+    for cell in per_cell.values():
+        for v in cell["views"]:
+            for k, x in v.items():
+                if k.endswith("_ms") and x not in (None, ""):
+                    sums[k] = sums.get(k, 0.0) + float(x) / 1000
     stages = ["render_ms", "mapping_ms", "evaluation_ms", "obstacles_ms", "planning_ms",
               "motion_planning_ms", "execution_ms"]
     print()
@@ -99,6 +105,9 @@ def print_stages(out_dir, rows):
         share_all = 100 * (cell["columns"] + cell["after"]) / cell["wall"] if cell["wall"] else 0
         print("| %s | %s | %d | %s | %.1f %% (%.1f %%) |" % (scenario, planner, len(views),
                                                           " | ".join(medians), share, share_all))
+    print()
+    print("Each views.csv column summed over the complete trials (s): " +
+          ", ".join("%s %.1f" % (k, x) for k, x in sorted(sums.items(), key=lambda kx: -kx[1])))
 
 
 if __name__ == "__main__":
