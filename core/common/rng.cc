@@ -1,6 +1,8 @@
 #include "core/common/rng.h"
 
+#include <cinttypes>
 #include <cmath>
+#include <cstdio>
 
 #include "core/common/check.h"
 
@@ -28,6 +30,12 @@ std::uint64_t StableHashAppend(std::uint64_t h, std::string_view bytes) {
     h *= 0x100000001b3ULL;
   }
   return h;
+}
+
+std::string HashHex(std::uint64_t h) {
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016" PRIx64, h);
+  return hex;
 }
 
 std::uint64_t DeriveSeed(std::uint64_t seed, std::string_view component) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 namespace nbv {
@@ -10,6 +11,8 @@ std::uint64_t StableHash(std::string_view text);
 // FNV-1a continued from the hash `h` of the bytes before: StableHash(a + b) ==
 // StableHashAppend(StableHash(a), b), for hashing data piece by piece.
 std::uint64_t StableHashAppend(std::uint64_t h, std::string_view bytes);
+// A 64-bit hash as 16 lowercase hex digits.
+std::string HashHex(std::uint64_t h);
 
 // Seed of a component derived from the trial seed and the component's name, so that adding a
 // random draw in one component never shifts the numbers of another.

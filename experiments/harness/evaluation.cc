@@ -1,14 +1,11 @@
 #include "experiments/harness/evaluation.h"
 
-#include <cinttypes>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string_view>
 
+#include "core/common/error.h"
 #include "core/common/rng.h"
 #include "core/config/json_archive.h"
 #include "core/metrics/chamfer.h"
@@ -46,17 +43,14 @@ std::string TruthCacheKey(const sim::World& world, const completion::FitConfig& 
   std::uint64_t h = StableHash(BuildFingerprint());
   h = StableHashAppend(h, config::ToJson(fit_config, 0));
   for (const sim::Fruit* fruit : world.fruits()) {
-    const std::uint64_t n = fruit->surface_samples_W.size();
+    const std::vector<Eigen::Vector3d>& samples = fruit->surface_samples_W;
+    const std::uint64_t n = samples.size();
     h = StableHashAppend(h, BytesOf(&fruit->id, 1));
     h = StableHashAppend(h, BytesOf(fruit->center_W.data(), 3));
     h = StableHashAppend(h, BytesOf(&n, 1));
-    for (const Eigen::Vector3d& p : fruit->surface_samples_W) {
-      h = StableHashAppend(h, BytesOf(p.data(), 3));
-    }
+    h = StableHashAppend(h, BytesOf(samples.data(), samples.size()));  // contiguous doubles
   }
-  char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016" PRIx64, h);
-  return hex;
+  return HashHex(h);
 }
 
 CachedFit ToRecord(const FruitTruth& t) {
@@ -75,9 +69,12 @@ CachedFit ToRecord(const FruitTruth& t) {
 // The fits in `path` when it holds exactly the records of these fruits, in order.
 std::optional<std::vector<CachedFit>> ReadTruthCache(const std::string& path,
                                                      const sim::World& world) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text;
+  try {
+    text = config::ReadTextFile(path);
+  } catch (const InputError&) {
+    return std::nullopt;  // no such file yet
+  }
   const size_t header = sizeof(kTruthCacheMagic) - 1;
   const size_t n = world.fruits().size();
   if (text.size() != header + n * sizeof(CachedFit) ||

@@ -2,14 +2,15 @@
 
 #include <algorithm>
 
-#include <cinttypes>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
 
 #include "core/common/error.h"
+#include "core/common/rng.h"
 #include "core/config/json_archive.h"
 #include "core/config/yaml_archive.h"
 
@@ -30,11 +31,7 @@ class Fnv1a {
     hash_ ^= 0xff;
     hash_ *= 1099511628211ull;
   }
-  std::string Hex() const {
-    char buffer[17];
-    std::snprintf(buffer, sizeof(buffer), "%016" PRIx64, hash_);
-    return buffer;
-  }
+  std::string Hex() const { return HashHex(hash_); }
 
  private:
   std::uint64_t hash_ = 14695981039346656037ull;

@@ -10,14 +10,14 @@
 #include <unistd.h>
 
 #include <Eigen/Core>
-#include <cinttypes>
 #include <climits>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 
+#include "core/common/error.h"
 #include "core/common/rng.h"
+#include "core/config/json_archive.h"
 
 // Set for this file by experiments/harness/CMakeLists.txt.
 #if !defined(NBV_GIT_REVISION) || !defined(NBV_GIT_DIRTY) || !defined(NBV_BUILD_TYPE) || \
@@ -112,13 +112,13 @@ int AppendLoadedObject(dl_phdr_info* info, size_t, void* data) {
   if (!id.empty()) {
     *out += id;
   } else if (name.empty()) {
-    std::ifstream exe("/proc/self/exe", std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(exe)),
-                            std::istreambuf_iterator<char>());
+    std::string bytes;
+    try {
+      bytes = config::ReadTextFile("/proc/self/exe");
+    } catch (const InputError&) {
+    }
     if (bytes.empty()) return 1;  // nothing identifies the executable: no fingerprint
-    char hex[17];
-    std::snprintf(hex, sizeof(hex), "%016" PRIx64, StableHash(bytes));
-    *out += hex;
+    *out += HashHex(StableHash(bytes));
   } else if (struct stat st{}; stat(name.c_str(), &st) == 0) {
     *out += std::to_string(st.st_size) + " " + std::to_string(st.st_mtim.tv_sec) + "." +
             std::to_string(st.st_mtim.tv_nsec);
@@ -130,9 +130,7 @@ int AppendLoadedObject(dl_phdr_info* info, size_t, void* data) {
 std::string ComputeBuildFingerprint() {
   std::string material;
   if (dl_iterate_phdr(AppendLoadedObject, &material) != 0) return "";
-  char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016" PRIx64, StableHash(material));
-  return hex;
+  return HashHex(StableHash(material));
 }
 
 }  // namespace

@@ -57,7 +57,7 @@ class ViewPipeline {
   std::unique_ptr<sim::Renderer> renderer_;
   sim::RgbdSensor sensor_;
   motion::SelfFilter self_filter_;
-  TruthCacheUse truth_cache_;
+  TruthCacheUse truth_cache_;  // before truth_: truth_'s initialiser fills it
   std::vector<FruitTruth> truth_;
   Reconstruction reconstruction_;
   bool occupancy_from_ideal_depth_;

@@ -68,6 +68,12 @@ TEST(RngTest, StableHashIsFnv1a) {
   EXPECT_EQ(StableHash("a"), 0xaf63dc4c8601ec8cULL);
 }
 
+TEST(RngTest, HashHexIsSixteenLowercaseDigitsWithLeadingZeros) {
+  EXPECT_EQ(HashHex(0), "0000000000000000");
+  EXPECT_EQ(HashHex(0xcbf29ce484222325ULL), "cbf29ce484222325");
+  EXPECT_EQ(HashHex(0xabcULL), "0000000000000abc");
+}
+
 TEST(RngTest, StableHashAppendContinuesTheHashOfTheBytesBefore) {
   EXPECT_EQ(StableHashAppend(StableHash("foo"), "bar"), StableHash("foobar"));
   EXPECT_EQ(StableHashAppend(StableHash("foobar"), ""), StableHash("foobar"));
