@@ -7,6 +7,7 @@
 #include <unordered_set>
 #include <utility>
 
+#include <octomap/OcTree.h>
 #include <octomap/OcTreeKey.h>
 #include <octomap/octomap_types.h>
 
@@ -77,8 +78,8 @@ CellState StateOfLogOdds(float log_odds) {
 }
 
 CellValue ValueOf(const RoiNode& node) {
-  return {StateOfLogOdds(node.getLogOdds()), node.getOccupancy(),
-          static_cast<double>(node.roi_log_odds())};
+  return {StateOfLogOdds(node.log_odds), node.Probability(),
+          static_cast<double>(node.roi_log_odds)};
 }
 
 octomap::point3d ToPoint3d(const Eigen::Vector3d& p) {
@@ -100,15 +101,13 @@ octomap::KeyRay& ThreadKeyRay() {
 
 struct OccupancyMap::Impl {
   explicit Impl(const OccupancyConfig& config)
-      : tree(config.resolution_m, MakeRules(config)),
-        half_extent_m(kKeyCenter * config.resolution_m) {
-    // Only OctoMap's own update functions read these, and none is called; set for consistency.
-    tree.setProbHit(config.prob_hit);
-    tree.setProbMiss(config.prob_miss);
-    tree.setClampingThresMin(config.clamp_min);
-    tree.setClampingThresMax(config.clamp_max);
-  }
+      : key_space(config.resolution_m),
+        tree(MakeRules(config)),
+        half_extent_m(kKeyCenter * config.resolution_m) {}
 
+  // An empty OctoMap tree of the map's resolution, for OctoMap's own key arithmetic (a point's
+  // key, the keys of a ray); the cells live in `tree`.
+  octomap::OcTree key_space;
   RoiOcTree tree;
   double half_extent_m;  // the key space covers [-half_extent_m, half_extent_m) per axis
   // Iteration order reaches no result: it is only copied into a vector that is then sorted by a
@@ -138,7 +137,7 @@ struct OccupancyMap::Impl {
   std::optional<OcTreeKey> Key(const Eigen::Vector3d& p_W) const {
     if (!p_W.allFinite() || p_W.cwiseAbs().maxCoeff() >= half_extent_m) return std::nullopt;
     OcTreeKey key;
-    if (!tree.coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), key)) return std::nullopt;
+    if (!key_space.coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), key)) return std::nullopt;
     return key;
   }
 };
@@ -288,10 +287,10 @@ OccupancyInsertionSummary OccupancyMap::Insert(const std::vector<Eigen::Vector3d
   // 5. ROI membership changes only in hit cells.
   bool roi_changed = false;
   for (const OcTreeKey& k : x.hit_cells) {
-    const RoiNode* node = m.tree.search(k);
+    const RoiNode* node = m.tree.Search(k);
     NBV_DCHECK(node != nullptr);
     const CellKey key = ToCellKey(k);
-    if (node->roi_log_odds() > 0.0f) {
+    if (node->roi_log_odds > 0.0f) {
       roi_changed |= m.roi_keys.insert(key).second;
     } else {
       roi_changed |= m.roi_keys.erase(key) > 0;
@@ -318,7 +317,7 @@ Eigen::Vector3d OccupancyMap::CenterOf(const CellKey& key) const {
 }
 
 std::optional<CellValue> OccupancyMap::Find(const CellKey& key) const {
-  const RoiNode* node = impl_->tree.search(ToOcTreeKey(key));
+  const RoiNode* node = impl_->tree.Search(ToOcTreeKey(key));
   if (node == nullptr) return std::nullopt;
   return ValueOf(*node);
 }
@@ -344,22 +343,27 @@ std::optional<CellValue> OccupancyMap::Cursor::Find(const CellKey& key) {
     }
     depth = shared;
   } else {
-    if (tree.getRoot() == nullptr) return std::nullopt;
-    path_[0] = tree.getRoot();
+    if (tree.Root() == nullptr) return std::nullopt;
+    path_[0] = tree.Root();
   }
   last_key_ = key;
   const RoiNode* node = static_cast<const RoiNode*>(path_[static_cast<size_t>(depth)]);
   for (; depth < static_cast<int>(kTreeDepth); ++depth) {
+    if (!node->HasChildren()) {  // a merged node: its cells' leaf
+      last_depth_ = depth;
+      last_found_ = true;
+      return ValueOf(*node);
+    }
     const int bit = static_cast<int>(kTreeDepth) - 1 - depth;
     const unsigned pos =
         ((key.x >> bit) & 1u) | (((key.y >> bit) & 1u) << 1) | (((key.z >> bit) & 1u) << 2);
-    if (!tree.nodeChildExists(node, pos)) {
+    const RoiNode* child = tree.Child(*node, pos);
+    if (child == nullptr) {
       last_depth_ = depth;
-      last_found_ = !tree.nodeHasChildren(node);  // a merged node: its cells' leaf
-      if (!last_found_) return std::nullopt;
-      return ValueOf(*node);
+      last_found_ = false;
+      return std::nullopt;
     }
-    node = tree.getNodeChild(node, pos);
+    node = child;
     path_[static_cast<size_t>(depth + 1)] = node;
   }
   last_depth_ = static_cast<int>(kTreeDepth);
@@ -496,7 +500,7 @@ std::vector<CellKey> OccupancyMap::RayKeys(const Eigen::Vector3d& from_W,
   for (int axis = 0; axis < 3; ++axis) l1_cells += std::abs(int{(*from)[axis]} - int{(*to)[axis]});
   NBV_CHECK_MSG(static_cast<size_t>(l1_cells) + 2 < ray.sizeMax(),
                 "RayKeys: segment too long for OctoMap's ray buffer");
-  impl_->tree.computeRayKeys(ToPoint3d(from_W), ToPoint3d(to_W), ray);
+  impl_->key_space.computeRayKeys(ToPoint3d(from_W), ToPoint3d(to_W), ray);
   std::vector<CellKey> keys;
   keys.reserve(ray.size());
   for (const OcTreeKey& k : ray) keys.push_back(ToCellKey(k));
@@ -586,7 +590,7 @@ std::vector<CellKey> OccupancyMap::CellKeys(CellState state,
   }
   impl_->tree.VisitLeaves(lo, hi,
                           [&](const RoiNode& node, const OcTreeKey& min_key, unsigned depth) {
-                            if (StateOfLogOdds(node.getLogOdds()) != state) return;
+                            if (StateOfLogOdds(node.log_odds) != state) return;
                             AppendCells(min_key, 1 << (kTreeDepth - depth), lo, hi, &keys);
                           });
   return keys;
@@ -612,7 +616,7 @@ Eigen::AlignedBox3d OccupancyMap::ObservedBounds() const {
 }
 
 size_t OccupancyMap::MemoryBytes() const {
-  return impl_->tree.memoryUsage() + impl_->roi_index.MemoryBytes() +
+  return impl_->tree.MemoryBytes() + impl_->roi_index.MemoryBytes() +
          impl_->roi_keys.size() * (sizeof(CellKey) + 2 * sizeof(void*));
 }
 

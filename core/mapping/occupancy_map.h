@@ -125,8 +125,10 @@ struct OccupancyInsertionSummary {
   size_t num_new_cells = 0;            // cells observed for the first time
 };
 
-// An OctoMap occupancy octree whose nodes also carry the ROI log-odds (a custom node type, like
-// OctoMap's ColorOcTree; OctoMap itself stays inside the .cc file).
+// OctoMap's occupancy octree, cell for cell, whose nodes also carry the ROI log-odds (like a
+// custom OctoMap node type), kept in a compact layout of its own (core/mapping/internal/
+// roi_octree.h) and checked against OctoMap's own insertion on rendered frames; OctoMap's key
+// arithmetic is used as is. OctoMap itself stays inside the .cc file.
 //
 // Insertion (Insert) follows OctoMap's insertPointCloud with discretisation and a maxrange:
 // - Non-finite points and points in the sensor's own cell are dropped.

@@ -11,6 +11,8 @@
 #include <octomap/OcTreeKey.h>
 #include <octomap/Pointcloud.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <iomanip>
@@ -323,6 +325,106 @@ TEST(OccupancyOctoMapTest, RenderedFramesGiveOctoMapsCellsAndProbabilities) {
   EXPECT_GT(coverage.merged_leaves, 0u);
   std::cout << "[ octomap  ] leaves at clamp_min " << coverage.at_clamp_min << ", at clamp_max "
             << coverage.at_clamp_max << ", merged " << coverage.merged_leaves << "\n";
+}
+
+// 48-bit Morton code of a key (bit 3i + axis holds bit i of that axis): ascending codes are
+// octree order, and the cells of a leaf of depth d are the codes from its lowest key's code on,
+// 8^(16 - d) of them.
+std::uint64_t MortonCode(int x, int y, int z) {
+  std::uint64_t code = 0;
+  for (int bit = 0; bit < kTreeDepth; ++bit) {
+    code |= std::uint64_t((x >> bit) & 1) << (3 * bit);
+    code |= std::uint64_t((y >> bit) & 1) << (3 * bit + 1);
+    code |= std::uint64_t((z >> bit) & 1) << (3 * bit + 2);
+  }
+  return code;
+}
+
+// A leaf: its cells' Morton codes [first, first + cells), and its ROI log-odds (ours only).
+struct Leaf {
+  std::uint64_t first = 0;
+  std::uint64_t cells = 1;
+  double roi_log_odds = 0.0;
+};
+
+std::string LeafText(const Leaf& leaf) {
+  std::ostringstream s;
+  s << "the leaf of " << leaf.cells << " cell(s) from Morton code " << leaf.first;
+  return s.str();
+}
+
+std::vector<Leaf> LeavesOf(const octomap::OcTree& octo) {
+  std::vector<Leaf> leaves;
+  for (auto it = octo.begin_leafs(), end = octo.end_leafs(); it != end; ++it) {
+    const octomap::OcTreeKey k = it.getIndexKey();  // the leaf's lowest key
+    leaves.push_back({MortonCode(k[0], k[1], k[2]),
+                      std::uint64_t{1} << (3 * (kTreeDepth - static_cast<int>(it.getDepth())))});
+  }
+  std::sort(leaves.begin(), leaves.end(),
+            [](const Leaf& a, const Leaf& b) { return a.first < b.first; });
+  return leaves;
+}
+
+std::vector<Leaf> LeavesOf(const OccupancyMap& ours) {
+  std::vector<Leaf> leaves;
+  ours.ForEachLeaf([&](const LeafBlock& leaf) {
+    const std::uint64_t size = static_cast<std::uint64_t>(leaf.size_cells);
+    leaves.push_back({MortonCode(leaf.min_key.x, leaf.min_key.y, leaf.min_key.z),
+                      size * size * size, leaf.value.roi_log_odds});
+  });
+  std::sort(leaves.begin(), leaves.end(),
+            [](const Leaf& a, const Leaf& b) { return a.first < b.first; });
+  return leaves;
+}
+
+// The same cells are not yet the same tree: where OctoMap prunes (8 equal leaves merge into their
+// parent) ours must prune too, unless the ROI layer, which OctoMap has not, differs below. So
+// ours's leaves divide OctoMap's: each lies within one leaf of OctoMap's, and where an OctoMap
+// leaf is divided in ours, the ROI values of its parts are not all equal (else they would merge).
+TEST(OccupancyOctoMapTest, RenderedFramesGiveOctoMapsLeavesDividedByTheRoiLayer) {
+  OccupancyConfig config;  // as RenderedFramesGiveOctoMapsCellsAndProbabilities: both bounds
+  config.prob_hit = 0.9;
+  config.prob_miss = 0.2;
+  config.max_range_m = kMaxRangeM;
+  OccupancyMap ours(config);
+  const std::unique_ptr<octomap::OcTree> octo = MakeOctoMap(config);
+  for (size_t i = 0; i < Frames().size(); ++i) {
+    ASSERT_NO_FATAL_FAILURE(
+        InsertIntoBoth(Frames()[i], /*with_fruit_flags=*/false, &ours, octo.get()));
+    const std::vector<Leaf> theirs = LeavesOf(*octo);
+    const std::vector<Leaf> mine = LeavesOf(ours);
+    size_t merged = 0, divided = 0, not_within = 0, unmerged = 0;
+    std::string first_not_within, first_unmerged;
+    size_t m = 0;
+    for (const Leaf& leaf : theirs) {
+      merged += leaf.cells > 1;
+      const std::uint64_t end = leaf.first + leaf.cells;
+      const size_t begin = m;
+      bool equal_roi = true;
+      for (; m < mine.size() && mine[m].first < end; ++m) {
+        if (mine[m].first < leaf.first || mine[m].first + mine[m].cells > end) {
+          if (not_within++ == 0) first_not_within = LeafText(mine[m]) + " vs " + LeafText(leaf);
+        }
+        equal_roi &= mine[m].roi_log_odds == mine[begin].roi_log_odds;
+      }
+      if (m - begin > 1) {
+        ++divided;
+        if (equal_roi && unmerged++ == 0) first_unmerged = LeafText(leaf);
+      }
+    }
+    EXPECT_GT(merged, 0u) << "frame " << i + 1 << ": OctoMap's tree has no merged leaf to compare";
+    EXPECT_EQ(m, mine.size()) << "after frame " << i + 1 << ", leaves of ours beyond OctoMap's";
+    EXPECT_EQ(not_within, 0u) << "after frame " << i + 1
+                              << ", leaves of ours not within one of OctoMap's; the first: "
+                              << first_not_within;
+    EXPECT_EQ(unmerged, 0u) << "after frame " << i + 1
+                            << ", leaves of OctoMap's divided in ours with one ROI value below "
+                               "(ours did not prune); the first: "
+                            << first_unmerged;
+    std::cout << "[ octomap  ] after " << i + 1 << " frame(s): OctoMap " << theirs.size()
+              << " leaves (" << merged << " merged), ours " << mine.size() << "; " << divided
+              << " of OctoMap's divided in ours by the ROI layer\n";
+  }
 }
 
 // With fruit flags our map also updates the ROI layer of the hit cells. OctoMap has no ROI layer,
