@@ -324,7 +324,7 @@ std::optional<CellValue> OccupancyMap::Find(const CellKey& key) const {
 
 OccupancyMap::Cursor::Cursor(const OccupancyMap& map) : map_(&map) {}
 
-std::optional<CellValue> OccupancyMap::Cursor::Find(const CellKey& key) {
+const void* OccupancyMap::Cursor::FindNode(const CellKey& key) {
   const RoiOcTree& tree = map_->impl_->tree;
   // OcTreeBaseImpl::search, resumed. The node at depth d is fixed by key bits 15 .. 16 - d, so two
   // keys that first differ in bit h share the nodes of depths 0 .. 15 - h.
@@ -333,17 +333,17 @@ std::optional<CellValue> OccupancyMap::Cursor::Find(const CellKey& key) {
     const unsigned diff = static_cast<unsigned>((key.x ^ last_key_.x) | (key.y ^ last_key_.y) |
                                                 (key.z ^ last_key_.z));
     const RoiNode* last = static_cast<const RoiNode*>(path_[static_cast<size_t>(last_depth_)]);
-    if (diff == 0) return last_found_ ? std::optional<CellValue>(ValueOf(*last)) : std::nullopt;
+    if (diff == 0) return last_found_ ? last : nullptr;
     const int shared = 15 - (31 - __builtin_clz(diff));  // the deepest depth both keys share
     // The last lookup ended above that depth, or at it in a merged node: at the same leaf (a
     // merged node holds both cells) or at the same missing child.
     if (shared > last_depth_ || (shared == last_depth_ && last_found_)) {
       last_key_ = key;
-      return last_found_ ? std::optional<CellValue>(ValueOf(*last)) : std::nullopt;
+      return last_found_ ? last : nullptr;
     }
     depth = shared;
   } else {
-    if (tree.Root() == nullptr) return std::nullopt;
+    if (tree.Root() == nullptr) return nullptr;
     path_[0] = tree.Root();
   }
   last_key_ = key;
@@ -352,7 +352,7 @@ std::optional<CellValue> OccupancyMap::Cursor::Find(const CellKey& key) {
     if (!node->HasChildren()) {  // a merged node: its cells' leaf
       last_depth_ = depth;
       last_found_ = true;
-      return ValueOf(*node);
+      return node;
     }
     const int bit = static_cast<int>(kTreeDepth) - 1 - depth;
     const unsigned pos =
@@ -361,24 +361,31 @@ std::optional<CellValue> OccupancyMap::Cursor::Find(const CellKey& key) {
     if (child == nullptr) {
       last_depth_ = depth;
       last_found_ = false;
-      return std::nullopt;
+      return nullptr;
     }
     node = child;
     path_[static_cast<size_t>(depth + 1)] = node;
   }
   last_depth_ = static_cast<int>(kTreeDepth);
   last_found_ = true;
+  return node;
+}
+
+std::optional<CellValue> OccupancyMap::Cursor::Find(const CellKey& key) {
+  const RoiNode* node = static_cast<const RoiNode*>(FindNode(key));
+  if (node == nullptr) return std::nullopt;
   return ValueOf(*node);
 }
 
+// The state alone needs no probability (an exp per lookup).
 CellState OccupancyMap::Cursor::State(const CellKey& key) {
-  const std::optional<CellValue> value = Find(key);
-  return value ? value->state : CellState::kUnknown;
+  const RoiNode* node = static_cast<const RoiNode*>(FindNode(key));
+  return node == nullptr ? CellState::kUnknown : StateOfLogOdds(node->log_odds);
 }
 
 CellState OccupancyMap::State(const CellKey& key) const {
-  const std::optional<CellValue> value = Find(key);
-  return value ? value->state : CellState::kUnknown;
+  const RoiNode* node = impl_->tree.Search(ToOcTreeKey(key));
+  return node == nullptr ? CellState::kUnknown : StateOfLogOdds(node->log_odds);
 }
 CellState OccupancyMap::State(const Eigen::Vector3d& p_W) const {
   const std::optional<CellKey> key = KeyOf(p_W);

@@ -213,6 +213,9 @@ class OccupancyMap {
     CellState State(const CellKey& key);
 
    private:
+    // The leaf holding the cell (an internal node type), or nullptr if it was never observed.
+    const void* FindNode(const CellKey& key);
+
     const OccupancyMap* map_;
     CellKey last_key_;
     int last_depth_ = -1;      // depth of the node the last lookup ended at; -1: no lookup yet
