@@ -254,7 +254,7 @@ class OccupancyMap {
   size_t NumObservedCells() const;
   // The smallest box holding every observed cell (empty box when none is).
   Eigen::AlignedBox3d ObservedBounds() const;
-  // Memory of the octree nodes (OctoMap's estimate) plus the ROI index.
+  // Memory of the octree's node blocks (in use or free for reuse) plus the ROI index.
   size_t MemoryBytes() const;
 
   const OccupancyConfig& config() const { return config_; }
