@@ -77,6 +77,11 @@ CellState StateOfLogOdds(float log_odds) {
   return CellState::kUnknown;
 }
 
+// The state of a cell whose leaf is `node` (nullptr: never observed).
+CellState StateOfLeaf(const RoiNode* node) {
+  return node == nullptr ? CellState::kUnknown : StateOfLogOdds(node->log_odds);
+}
+
 CellValue ValueOf(const RoiNode& node) {
   return {StateOfLogOdds(node.log_odds), node.Probability(),
           static_cast<double>(node.roi_log_odds)};
@@ -379,13 +384,11 @@ std::optional<CellValue> OccupancyMap::Cursor::Find(const CellKey& key) {
 
 // The state alone needs no probability (an exp per lookup).
 CellState OccupancyMap::Cursor::State(const CellKey& key) {
-  const RoiNode* node = static_cast<const RoiNode*>(FindNode(key));
-  return node == nullptr ? CellState::kUnknown : StateOfLogOdds(node->log_odds);
+  return StateOfLeaf(static_cast<const RoiNode*>(FindNode(key)));
 }
 
 CellState OccupancyMap::State(const CellKey& key) const {
-  const RoiNode* node = impl_->tree.Search(ToOcTreeKey(key));
-  return node == nullptr ? CellState::kUnknown : StateOfLogOdds(node->log_odds);
+  return StateOfLeaf(impl_->tree.Search(ToOcTreeKey(key)));
 }
 CellState OccupancyMap::State(const Eigen::Vector3d& p_W) const {
   const std::optional<CellKey> key = KeyOf(p_W);

@@ -9,10 +9,11 @@
 // 228 MB with the allocator's overhead. Here the 8 children of a node are one block of 8 nodes
 // (12 bytes each: the two log-odds and the block index of the node's own children), and a child
 // that does not exist is a slot marked absent: 96 bytes per inner node, and one memory load per
-// level of a descent instead of two. The tree's shape and values are OctoMap's: the same nodes
-// exist, with the same values, as in an OctoMap tree given the same updates (created with value
-// 0, expanded before a change below a merged node, pruned when 8 equal leaf children exist, an
-// inner node's value the maximum of its children's).
+// level of a descent instead of two. The tree follows OctoMap's rules for the same updates
+// (nodes created with value 0, a merged node expanded before a change below it, 8 equal leaf
+// children pruned, an inner node's value the maximum of its children's), with both layers in
+// "equal": every cell has OctoMap's occupancy, and a node OctoMap merges stays divided here
+// where the ROI values below it differ.
 
 #include <algorithm>
 #include <cstddef>
@@ -247,9 +248,9 @@ class RoiOcTree {
     node->children = b;
   }
 
-  // OctoMap's pruneNode: 8 leaf children of equal value merge into their parent.
-  bool Prune(RoiNode* node) {
-    const RoiNode* children = blocks_[node->children].node;
+  // OctoMap's pruneNode: 8 leaf children of equal value merge into their parent. children is the
+  // node's block of children (ApplyRecurs has it at hand).
+  bool Prune(RoiNode* node, const RoiNode* children) {
     for (int i = 0; i < 8; ++i) {
       if (!children[i].Exists() || children[i].HasChildren() || !children[i].SameValue(children[0]))
         return false;
@@ -261,11 +262,13 @@ class RoiOcTree {
     return true;
   }
 
-  // An inner node: the maximum of the children in both layers (OctoMap's conservative rule).
-  void UpdateFromChildren(RoiNode* node) const {
+  // An inner node with that block of children: the maximum of the children in both layers
+  // (OctoMap's conservative rule).
+  static void UpdateFromChildren(RoiNode* node, const RoiNode* children) {
     float occupancy = -std::numeric_limits<float>::max();
     float roi = -std::numeric_limits<float>::max();
-    for (const RoiNode& child : blocks_[node->children].node) {
+    for (int i = 0; i < 8; ++i) {
+      const RoiNode& child = children[i];
       if (!child.Exists()) continue;
       occupancy = std::max(occupancy, child.log_odds);
       roi = std::max(roi, child.roi_log_odds);
@@ -313,7 +316,7 @@ class RoiOcTree {
       ApplyRecurs(child, created, depth + 1, it, run_end, num_new);
       it = run_end;
     }
-    if (!Prune(node)) UpdateFromChildren(node);
+    if (!Prune(node, children)) UpdateFromChildren(node, children);
   }
 
   template <typename Visit>
