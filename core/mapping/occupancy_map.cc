@@ -32,14 +32,18 @@ using internal::kKeyCenter;
 using internal::kKindBits;
 using internal::kMiss;
 using internal::kTreeDepth;
+using internal::MarkRay;
+using internal::MaxRayCells;
 using internal::Morton;
 using internal::RadixSortByMorton;
+using internal::RayMarks;
 using internal::RoiIndex;
 using internal::RoiNode;
 using internal::RoiOcTree;
 using internal::ToCellKey;
 using internal::ToOcTreeKey;
 using internal::TraceRay;
+using internal::UnpackKey;
 using internal::UpdateKind;
 using internal::UpdateOccupiedCodes;
 using internal::VisitedCells;
@@ -94,6 +98,11 @@ octomap::point3d ToPoint3d(const Eigen::Vector3d& p) {
 
 Eigen::Vector3d ToEigen(const octomap::point3d& p) { return {p.x(), p.y(), p.z()}; }
 
+// The cell of a Morton code.
+CellKey CellKeyOfCode(std::uint64_t code) {
+  return {Compact3(code), Compact3(code >> 1), Compact3(code >> 2)};
+}
+
 // OctoMap's key ray, reused per thread: constructing one allocates and clears 100000 keys.
 octomap::KeyRay& ThreadKeyRay() {
   thread_local octomap::KeyRay ray;
@@ -135,7 +144,7 @@ struct OccupancyMap::Impl {
     VisitedCells visited;
     std::vector<OcTreeKey> fruit_hits, other_hits, cut_ends, hit_cells;
     std::vector<std::uint64_t> updates, sort_scratch, merged_codes;
-    RoiOcTree::OccupiedChanges occupied_changes;
+    RoiOcTree::Changes tree_changes;
   };
   Scratch scratch;
 
@@ -257,45 +266,79 @@ OccupancyInsertionSummary OccupancyMap::Insert(const std::vector<Eigen::Vector3d
   const octomap::point3d origin = ToPoint3d(origin_W);
   const double resolution_m = config_.resolution_m;
   const bool by_index = x.visited.UsesBits() && x.visited.InBox(*origin_key);
-  const std::int64_t stride[3] = {1, static_cast<std::int64_t>(x.visited.Stride(1)),
-                                  static_cast<std::int64_t>(x.visited.Stride(2))};
-  const std::uint64_t num_bits = by_index ? x.visited.NumBits() : 0;
-  for (const auto* ends : {&x.hit_cells, &x.cut_ends}) {
-    for (const OcTreeKey& end : *ends) {
-      if (by_index && x.visited.InBox(end)) {
-        // The cell's bit index follows the walk: one stride per step.
-        std::uint64_t i = x.visited.IndexOf(*origin_key);
-        TraceRay(
-            origin, *origin_key, end, resolution_m, [&](const OcTreeKey& k, int axis, int step) {
-              if (axis >= 0) i += static_cast<std::uint64_t>(step * stride[axis]);
-              NBV_DCHECK(i == x.visited.IndexOf(k));
-              // Never outside the bitset, should a ray ever leave its box.
-              const bool is_new = i < num_bits ? x.visited.InsertIndex(i) : x.visited.Insert(k);
-              if (is_new) add_update(k, kMiss);
-            });
-      } else {
-        TraceRay(origin, *origin_key, end, resolution_m, [&](const OcTreeKey& k, int, int) {
-          if (x.visited.Insert(k)) add_update(k, kMiss);
-        });
+  auto trace_by_key = [&](const OcTreeKey& end) {
+    TraceRay(origin, *origin_key, end, resolution_m, [&](const OcTreeKey& k, int, int) {
+      if (x.visited.Insert(k)) add_update(k, kMiss);
+    });
+  };
+  if (by_index) {
+    // Rays inside the bitset are walked by MarkRay, whose loop keeps its state in registers: the
+    // update list and the bitset's dirty-word list get room for each ray's cells ahead, and the
+    // ray's new cells go into the update list as packed keys, made update words afterwards.
+    const std::uint64_t origin_index = x.visited.IndexOf(*origin_key);
+    RayMarks marks;
+    marks.words = x.visited.Words();
+    marks.num_bits = x.visited.NumBits();
+    for (int axis = 0; axis < 3; ++axis) {
+      marks.stride[axis] = static_cast<std::int64_t>(x.visited.Stride(axis));
+    }
+    size_t num_updates = x.updates.size();
+    auto to_update_words = [&](size_t begin) {
+      for (size_t j = begin; j < num_updates; ++j) {
+        x.updates[j] = Morton(UnpackKey(x.updates[j])) << kKindBits | kMiss;
       }
+    };
+    for (const auto* ends : {&x.hit_cells, &x.cut_ends}) {
+      for (const OcTreeKey& end : *ends) {
+        bool inside = false;
+        if (x.visited.InBox(end)) {
+          const std::uint64_t room = MaxRayCells(*origin_key, end);
+          if (x.updates.size() < num_updates + room) {
+            x.updates.resize(std::max(num_updates + room, 2 * x.updates.size()));
+          }
+          const size_t begin = num_updates;
+          marks.cells = x.updates.data() + begin;
+          marks.dirty = x.visited.DirtyRoom(room);
+          std::uint64_t last;
+          inside = MarkRay(origin, *origin_key, origin_index, end, resolution_m, &marks, &last);
+          x.visited.EndDirty(marks.dirty);
+          num_updates = static_cast<size_t>(marks.cells - x.updates.data());
+          to_update_words(begin);
+          if (num_updates > begin) {
+            updated_box.Extend(*origin_key);
+            updated_box.Extend(UnpackKey(last));
+          }
+        }
+        if (!inside) {
+          // An end outside the bitset, or (never seen) a ray that left its box: the cells
+          // MarkRay marked are in the set already.
+          x.updates.resize(num_updates);
+          trace_by_key(end);
+          num_updates = x.updates.size();
+        }
+      }
+    }
+    x.updates.resize(num_updates);
+  } else {
+    for (const auto* ends : {&x.hit_cells, &x.cut_ends}) {
+      for (const OcTreeKey& end : *ends) trace_by_key(end);
     }
   }
   summary.num_free_cells = x.updates.size() - summary.num_hit_cells;
 
   // 4. One pass over the tree in octree order.
   RadixSortByMorton(&x.updates, &x.sort_scratch);
-  summary.num_new_cells = m.tree.ApplySorted(x.updates, &x.occupied_changes);
-  UpdateOccupiedCodes(x.occupied_changes, &m.occupied_codes, &x.merged_codes);
+  summary.num_new_cells = m.tree.ApplySorted(x.updates, &x.tree_changes);
+  UpdateOccupiedCodes(x.tree_changes, &m.occupied_codes, &x.merged_codes);
   m.num_observed_cells += summary.num_new_cells;
   m.observed_box.Extend(updated_box);
 
-  // 5. ROI membership changes only in hit cells.
+  // 5. ROI membership changes only in hit cells, which ApplySorted reported.
   bool roi_changed = false;
-  for (const OcTreeKey& k : x.hit_cells) {
-    const RoiNode* node = m.tree.Search(k);
-    NBV_DCHECK(node != nullptr);
-    const CellKey key = ToCellKey(k);
-    if (node->roi_log_odds > 0.0f) {
+  for (const std::uint64_t hit : x.tree_changes.hits) {
+    const std::uint64_t code = hit >> 1;
+    const CellKey key = CellKeyOfCode(code);
+    if (hit & 1) {
       roi_changed |= m.roi_keys.insert(key).second;
     } else {
       roi_changed |= m.roi_keys.erase(key) > 0;
@@ -543,7 +586,7 @@ void AppendCells(const OcTreeKey& min_key, int size, const OcTreeKey& lo, const 
     const std::uint64_t n = std::uint64_t(size) * size * size;
     for (std::uint64_t i = 0; i < n; ++i) {
       const std::uint64_t code = base | i;
-      keys->push_back({Compact3(code), Compact3(code >> 1), Compact3(code >> 2)});
+      keys->push_back(CellKeyOfCode(code));
     }
     return;
   }
@@ -590,7 +633,7 @@ std::vector<CellKey> OccupancyMap::CellKeys(CellState state,
   }
   if (state == CellState::kOccupied) {
     for (const std::uint64_t code : impl_->occupied_codes) {
-      const CellKey k{Compact3(code), Compact3(code >> 1), Compact3(code >> 2)};
+      const CellKey k = CellKeyOfCode(code);
       if (k.x >= lo[0] && k.x <= hi[0] && k.y >= lo[1] && k.y <= hi[1] && k.z >= lo[2] &&
           k.z <= hi[2]) {
         keys.push_back(k);

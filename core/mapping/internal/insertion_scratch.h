@@ -64,8 +64,8 @@ class VisitedCells {
 
   void Reset(const KeyBox& box) {
     NBV_DCHECK(!box.empty);
-    for (const std::uint64_t w : dirty_words_) bits_[w] = 0;
-    dirty_words_.clear();
+    for (size_t k = 0; k < num_dirty_; ++k) bits_[dirty_words_[k]] = 0;
+    num_dirty_ = 0;
     overflow_.clear();
     lo_ = box.lo;
     for (int axis = 0; axis < 3; ++axis) {
@@ -107,9 +107,28 @@ class VisitedCells {
     const std::uint64_t bit = std::uint64_t{1} << (i & 63);
     std::uint64_t& word = bits_[i >> 6];
     if (word & bit) return false;
-    if (word == 0) dirty_words_.push_back(i >> 6);
+    if (word == 0) AddDirty(i >> 6);
     word |= bit;
     return true;
+  }
+
+  // For a walk that marks bits by index in a loop of its own (MarkRay in ray_trace.h): the
+  // bitset's words, and room for n more entries of the list of words that were zero, from the
+  // returned pointer on; EndDirty(p) keeps the entries written before p.
+  std::uint64_t* Words() {
+    NBV_DCHECK(use_bits_);
+    return bits_.get();
+  }
+  std::uint64_t* DirtyRoom(size_t n) {
+    if (dirty_words_.size() < num_dirty_ + n) {
+      dirty_words_.resize(std::max(num_dirty_ + n, 2 * dirty_words_.size()));
+    }
+    return dirty_words_.data() + num_dirty_;
+  }
+  void EndDirty(const std::uint64_t* end) {
+    NBV_DCHECK(end >= dirty_words_.data() + num_dirty_ &&
+               end <= dirty_words_.data() + dirty_words_.size());
+    num_dirty_ = static_cast<size_t>(end - dirty_words_.data());
   }
 
   // True if the cell was not in the set.
@@ -124,7 +143,7 @@ class VisitedCells {
         const std::uint64_t bit = std::uint64_t{1} << (i & 63);
         std::uint64_t& word = bits_[i >> 6];
         if (word & bit) return false;
-        if (word == 0) dirty_words_.push_back(i >> 6);
+        if (word == 0) AddDirty(i >> 6);
         word |= bit;
         return true;
       }
@@ -133,6 +152,11 @@ class VisitedCells {
   }
 
  private:
+  void AddDirty(std::uint64_t w) {
+    *DirtyRoom(1) = w;
+    ++num_dirty_;
+  }
+
   struct FreeDeleter {
     void operator()(std::uint64_t* p) const { std::free(p); }
   };
@@ -142,7 +166,10 @@ class VisitedCells {
   bool use_bits_ = false;
   std::unique_ptr<std::uint64_t[], FreeDeleter> bits_;
   std::uint64_t capacity_words_ = 0;
-  std::vector<std::uint64_t> dirty_words_;      // words of bits_ that are not zero
+  // Words of bits_ that are not zero: the first num_dirty_ entries (the vector only grows, so
+  // that handing out room does not fill it again and again).
+  std::vector<std::uint64_t> dirty_words_;
+  size_t num_dirty_ = 0;
   std::unordered_set<std::uint64_t> overflow_;  // membership only, never iterated
 };
 

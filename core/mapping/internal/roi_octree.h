@@ -151,18 +151,20 @@ class RoiOcTree {
     return node;
   }
 
-  // The cells whose occupancy crossed 0.5 in one ApplySorted: Morton codes, ascending.
-  struct OccupiedChanges {
+  // What one ApplySorted did: the cells whose occupancy crossed 0.5 (Morton codes, ascending),
+  // and whether each hit cell is in the ROI afterwards (ROI log-odds above 0).
+  struct Changes {
     std::vector<std::uint64_t> added;    // now occupied, before not
     std::vector<std::uint64_t> removed;  // before occupied, now not
+    std::vector<std::uint64_t> hits;     // Morton code << 1 | in the ROI, ascending
   };
 
   // Applies update words (Morton code << 2 | kind), sorted by code, one per cell. Returns the
-  // number of cells that were not in the tree before; lists the cells that became occupied or
-  // stopped being occupied in *changes (cleared first).
-  size_t ApplySorted(const std::vector<std::uint64_t>& updates, OccupiedChanges* changes) {
+  // number of cells that were not in the tree before; reports in *changes (cleared first).
+  size_t ApplySorted(const std::vector<std::uint64_t>& updates, Changes* changes) {
     changes->added.clear();
     changes->removed.clear();
+    changes->hits.clear();
     changes_ = changes;
     if (updates.empty()) return 0;
     size_t num_new = 0;
@@ -193,14 +195,24 @@ class RoiOcTree {
   }
 
   // Applies one update to a node that stands for the cells first_code .. first_code + cells - 1
-  // (a cell, or a merged node) and records their change of occupancy, if any.
+  // (a cell, or a merged node) and records their change of occupancy, if any, and where the
+  // update is a hit, their ROI membership.
   void ApplyToNode(RoiNode* node, UpdateKind kind, std::uint64_t first_code, std::uint64_t cells) {
     const bool was_occupied = node->log_odds > 0.0f;
     ApplyToNode(node, kind);
     const bool is_occupied = node->log_odds > 0.0f;
+    if (kind != kMiss) RecordHits(*node, first_code, cells);
     if (was_occupied == is_occupied) return;
     std::vector<std::uint64_t>& list = is_occupied ? changes_->added : changes_->removed;
     for (std::uint64_t i = 0; i < cells; ++i) list.push_back(first_code + i);
+  }
+
+  // The ROI membership of the cells first_code .. first_code + cells - 1, all hit cells whose
+  // leaf is node.
+  void RecordHits(const RoiNode& node, std::uint64_t first_code, std::uint64_t cells) {
+    const std::uint64_t in_roi = node.roi_log_odds > 0.0f ? 1 : 0;
+    for (std::uint64_t i = 0; i < cells; ++i)
+      changes_->hits.push_back((first_code + i) << 1 | in_roi);
   }
 
   void ApplyToNode(RoiNode* node, UpdateKind kind) const {
@@ -287,7 +299,12 @@ class RoiOcTree {
     }
     if (!node->HasChildren()) {
       // A merged node (or one just created): all its cells have its value.
-      if (!just_created && AllNoOps(node, begin, end)) return;
+      if (!just_created && AllNoOps(node, begin, end)) {
+        for (const std::uint64_t* it = begin; it != end; ++it) {
+          if (KindOf(*it) != kMiss) RecordHits(*node, *it >> kKindBits, 1);
+        }
+        return;
+      }
       // Every cell below gets the same update: they stay equal, so the node stays merged.
       const std::uint64_t cells = CellsBelow(depth);
       if (static_cast<std::uint64_t>(end - begin) == cells && AllSameKind(begin, end)) {
@@ -347,12 +364,12 @@ class RoiOcTree {
   bool has_root_ = false;
   RoiNode root_;
   NodeBlocks blocks_;
-  OccupiedChanges* changes_ = nullptr;  // of the ApplySorted in progress
+  Changes* changes_ = nullptr;  // of the ApplySorted in progress
 };
 
 // codes minus changes.removed (a subset of codes) plus changes.added (disjoint from codes), all
 // ascending; scratch is reused memory.
-inline void UpdateOccupiedCodes(const RoiOcTree::OccupiedChanges& changes,
+inline void UpdateOccupiedCodes(const RoiOcTree::Changes& changes,
                                 std::vector<std::uint64_t>* codes,
                                 std::vector<std::uint64_t>* scratch) {
   if (changes.added.empty() && changes.removed.empty()) return;
