@@ -140,6 +140,8 @@ struct OccupancyMap::Impl {
     Scratch() = default;
     Scratch(const Scratch&) {}
     Scratch& operator=(const Scratch&) { return *this; }
+    Scratch(Scratch&&) = default;
+    Scratch& operator=(Scratch&&) = default;
 
     VisitedCells visited;
     std::vector<OcTreeKey> fruit_hits, other_hits, cut_ends, hit_cells;
@@ -167,6 +169,8 @@ OccupancyMap::OccupancyMap(const OccupancyMap& other)
 OccupancyMap& OccupancyMap::operator=(const OccupancyMap& other) {
   if (this != &other) {
     OccupancyMap copy(other);
+    // The insertion scratch stays with this map (unless moved from): its memory is reused.
+    if (impl_ != nullptr) copy.impl_->scratch = std::move(impl_->scratch);
     *this = std::move(copy);
   }
   return *this;

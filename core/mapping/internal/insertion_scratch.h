@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <iterator>
 #include <memory>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "core/common/check.h"
@@ -61,6 +63,20 @@ class VisitedCells {
   VisitedCells() = default;
   VisitedCells(const VisitedCells&) = delete;
   VisitedCells& operator=(const VisitedCells&) = delete;
+  // A move takes the memory (and the dirty words still to clear); the source is left empty.
+  VisitedCells(VisitedCells&& other) noexcept { *this = std::move(other); }
+  VisitedCells& operator=(VisitedCells&& other) noexcept {
+    if (this == &other) return *this;
+    lo_ = other.lo_;
+    std::copy(std::begin(other.dims_), std::end(other.dims_), std::begin(dims_));
+    use_bits_ = std::exchange(other.use_bits_, false);
+    bits_ = std::move(other.bits_);
+    capacity_words_ = std::exchange(other.capacity_words_, 0);
+    dirty_words_ = std::move(other.dirty_words_);
+    num_dirty_ = std::exchange(other.num_dirty_, 0);
+    overflow_ = std::move(other.overflow_);
+    return *this;
+  }
 
   void Reset(const KeyBox& box) {
     NBV_DCHECK(!box.empty);
