@@ -286,6 +286,7 @@ OccupancyInsertionSummary OccupancyMap::Insert(const std::vector<Eigen::Vector3d
     for (int axis = 0; axis < 3; ++axis) {
       marks.stride[axis] = static_cast<std::int64_t>(x.visited.Stride(axis));
     }
+    marks.lo = ray_box.Grown().lo;
     size_t num_updates = x.updates.size();
     auto to_update_words = [&](size_t begin) {
       for (size_t j = begin; j < num_updates; ++j) {
@@ -307,6 +308,7 @@ OccupancyInsertionSummary OccupancyMap::Insert(const std::vector<Eigen::Vector3d
           inside = MarkRay(origin, *origin_key, origin_index, end, resolution_m, &marks, &last);
           x.visited.EndDirty(marks.dirty);
           num_updates = static_cast<size_t>(marks.cells - x.updates.data());
+          NBV_DCHECK(num_updates - begin <= room);
           to_update_words(begin);
           if (num_updates > begin) {
             updated_box.Extend(*origin_key);

@@ -9,6 +9,7 @@
 
 #include <octomap/octomap_types.h>
 
+#include "core/common/check.h"
 #include "core/mapping/internal/keys.h"
 #include "core/mapping/internal/morton.h"
 
@@ -126,6 +127,7 @@ struct RayMarks {
   std::int64_t stride[3];  // the bit index change of one cell along each axis
   std::uint64_t* cells;    // the next slot of the list of newly marked cells (packed keys)
   std::uint64_t* dirty;    // the next slot of the list of words that were zero
+  OcTreeKey lo;            // the box's lowest key (bit index 0), for checks in debug builds
 };
 
 // TraceRay's walk from origin_key (bit index origin_index) to end_key, in one loop without calls
@@ -168,6 +170,10 @@ struct RayMarks {
       inside = false;
       break;
     }
+    NBV_DCHECK(i == ((key >> 32) - marks->lo[2]) * static_cast<std::uint64_t>(marks->stride[2]) +
+                        ((key >> 16 & 0xffff) - marks->lo[1]) *
+                            static_cast<std::uint64_t>(marks->stride[1]) +
+                        ((key & 0xffff) - marks->lo[0]));
     const std::uint64_t bit = std::uint64_t{1} << (i & 63);
     std::uint64_t& word = words[i >> 6];
     if ((word & bit) == 0) {
