@@ -99,7 +99,7 @@ octomap::point3d ToPoint3d(const Eigen::Vector3d& p) {
 Eigen::Vector3d ToEigen(const octomap::point3d& p) { return {p.x(), p.y(), p.z()}; }
 
 // The cell of a Morton code.
-CellKey CellKeyOfCode(std::uint64_t code) {
+[[gnu::always_inline]] inline CellKey CellKeyOfCode(std::uint64_t code) {
   return {Compact3(code), Compact3(code >> 1), Compact3(code >> 2)};
 }
 
@@ -299,7 +299,7 @@ OccupancyInsertionSummary OccupancyMap::Insert(const std::vector<Eigen::Vector3d
         if (x.visited.InBox(end)) {
           const std::uint64_t room = MaxRayCells(*origin_key, end);
           if (x.updates.size() < num_updates + room) {
-            x.updates.resize(std::max(num_updates + room, 2 * x.updates.size()));
+            x.updates.resize(num_updates + room + internal::kRoomSlack);
           }
           const size_t begin = num_updates;
           marks.cells = x.updates.data() + begin;

@@ -22,6 +22,11 @@ namespace nbv::mapping::internal {
 // this many cells (32 MiB); beyond that (max_range_m of many metres) a hash set takes over.
 constexpr std::uint64_t kMaxVisitedBits = std::uint64_t{1} << 28;
 
+// Room handed out ahead in the insertion's lists grows them by what is asked plus this many
+// words, not by doubling their size: resize zero-fills, so memory it reaches is resident, while a
+// vector's spare capacity is not until written.
+constexpr size_t kRoomSlack = size_t{1} << 16;
+
 // An inclusive box of keys, empty until extended.
 struct KeyBox {
   OcTreeKey lo{65535, 65535, 65535};
@@ -136,9 +141,7 @@ class VisitedCells {
     return bits_.get();
   }
   std::uint64_t* DirtyRoom(size_t n) {
-    if (dirty_words_.size() < num_dirty_ + n) {
-      dirty_words_.resize(std::max(num_dirty_ + n, 2 * dirty_words_.size()));
-    }
+    if (dirty_words_.size() < num_dirty_ + n) dirty_words_.resize(num_dirty_ + n + kRoomSlack);
     return dirty_words_.data() + num_dirty_;
   }
   void EndDirty(const std::uint64_t* end) {
