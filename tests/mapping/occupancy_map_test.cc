@@ -319,6 +319,28 @@ TEST(OccupancyMapRoiTest, OneFruitPointMakesAFruitCell) {
       << "any fruit point makes the cell a fruit cell, counted once";
 }
 
+TEST(OccupancyMapRoiTest, FruitHitsFillingANewBlockAreAllRoi) {
+  // All eight cells of a 2x2x2 block aligned to 2, fruit hits in an empty map: the update pass
+  // applies them to the new block's node as a whole (one merged leaf), and each cell must still
+  // count as ROI.
+  OccupancyMap map;
+  std::vector<Eigen::Vector3d> block_W;
+  for (int k = 0; k < 2; ++k) {
+    for (int j = 0; j < 2; ++j) {
+      for (int i = 20; i < 22; ++i) block_W.push_back(Cell(i, j, k));
+    }
+  }
+  map.Insert(block_W, std::vector<std::uint8_t>(8, 1), kOrigin_W);
+  int block_leaf_size = 0;
+  map.ForEachLeaf([&](const LeafBlock& leaf) {
+    if (leaf.min_key == KeyAt(map, Cell(20))) block_leaf_size = leaf.size_cells;
+  });
+  EXPECT_EQ(block_leaf_size, 2) << "the block is one merged leaf";
+  EXPECT_EQ(map.NumRoiCells(), 8u);
+  EXPECT_EQ(map.RoiKeys().size(), 8u);
+  for (const Eigen::Vector3d& c_W : block_W) EXPECT_TRUE(map.IsRoi(c_W)) << c_W.transpose();
+}
+
 TEST(OccupancyMapRoiTest, MergedCellsKeepTheirRoiValues) {
   // A 2x2x2 block of cells that OctoMap could merge (keys 32788-32789 etc., aligned to 2).
   OccupancyMap map;
