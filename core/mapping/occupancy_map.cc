@@ -271,7 +271,7 @@ OccupancyInsertionSummary OccupancyMap::Insert(const std::vector<Eigen::Vector3d
   const double resolution_m = config_.resolution_m;
   const bool by_index = x.visited.UsesBits() && x.visited.InBox(*origin_key);
   auto trace_by_key = [&](const OcTreeKey& end) {
-    TraceRay(origin, *origin_key, end, resolution_m, [&](const OcTreeKey& k, int, int) {
+    TraceRay(origin, *origin_key, end, resolution_m, [&](const OcTreeKey& k) {
       if (x.visited.Insert(k)) add_update(k, kMiss);
     });
   };
@@ -286,7 +286,7 @@ OccupancyInsertionSummary OccupancyMap::Insert(const std::vector<Eigen::Vector3d
     for (int axis = 0; axis < 3; ++axis) {
       marks.stride[axis] = static_cast<std::int64_t>(x.visited.Stride(axis));
     }
-    marks.lo = ray_box.Grown().lo;
+    marks.lo = x.visited.Lo();
     size_t num_updates = x.updates.size();
     auto to_update_words = [&](size_t begin) {
       for (size_t j = begin; j < num_updates; ++j) {

@@ -104,10 +104,11 @@ class VisitedCells {
   }
 
   // Whether the cells of the current box are kept in the bitset (rather than the hash set), and
-  // then a cell's bit index, the index change of one cell along each axis, and the insertion by
-  // index: for a walk through neighbouring cells of the box (a ray, which stays in the box of its
-  // two ends grown by one cell), whose index changes by one stride per step.
+  // then the box's lowest key (bit index 0), a cell's bit index and the index change of one cell
+  // along each axis: for a walk through neighbouring cells of the box (a ray, which stays in the
+  // box of its two ends grown by one cell), whose index changes by one stride per step.
   bool UsesBits() const { return use_bits_; }
+  const OcTreeKey& Lo() const { return lo_; }
   bool InBox(const OcTreeKey& k) const {
     return std::uint64_t{k[0]} - lo_[0] < dims_[0] && std::uint64_t{k[1]} - lo_[1] < dims_[1] &&
            std::uint64_t{k[2]} - lo_[2] < dims_[2];
@@ -122,17 +123,6 @@ class VisitedCells {
   }
   // The number of cells of the box (bit indices 0 .. NumBits() - 1).
   std::uint64_t NumBits() const { return dims_[0] * dims_[1] * dims_[2]; }
-  // True if the cell with bit index i (< NumBits()) was not in the set.
-  bool InsertIndex(std::uint64_t i) {
-    NBV_DCHECK(use_bits_ && i < NumBits());
-    const std::uint64_t bit = std::uint64_t{1} << (i & 63);
-    std::uint64_t& word = bits_[i >> 6];
-    if (word & bit) return false;
-    if (word == 0) AddDirty(i >> 6);
-    word |= bit;
-    return true;
-  }
-
   // For a walk that marks bits by index in a loop of its own (MarkRay in ray_trace.h): the
   // bitset's words, and room for n more entries of the list of words that were zero, from the
   // returned pointer on; EndDirty(p) keeps the entries written before p.

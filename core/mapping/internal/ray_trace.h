@@ -51,12 +51,10 @@ inline RayStart StartRay(const octomap::point3d& origin, const OcTreeKey& origin
   return r;
 }
 
-// Calls visit(key, axis, step) for exactly the cells that OctoMap's computeRayKeys lists for the
-// segment from origin to the centre of cell end_key, in the same order: the origin cell (included)
-// up to the end cell (excluded). It skips OctoMap's intermediate key buffer and keeps the loop in
-// registers. origin_key must be the key of origin (its float coordinates). axis is the axis
-// along which the walk stepped into the cell and step its direction (+1 or -1); -1 and 0 for the
-// origin cell.
+// Calls visit(key) for exactly the cells that OctoMap's computeRayKeys lists for the segment from
+// origin to the centre of cell end_key, in the same order: the origin cell (included) up to the
+// end cell (excluded). It skips OctoMap's intermediate key buffer. origin_key must be the key of
+// origin (its float coordinates).
 template <typename Visit>
 void TraceRay(const octomap::point3d& origin, const OcTreeKey& origin_key, const OcTreeKey& end_key,
               double resolution_m, Visit&& visit) {
@@ -67,32 +65,27 @@ void TraceRay(const octomap::point3d& origin, const OcTreeKey& origin_key, const
   const double dx = r.t_delta[0], dy = r.t_delta[1], dz = r.t_delta[2];
   const float length = r.length;
   OcTreeKey key = origin_key;
-  visit(key, -1, 0);
-  int axis;
+  visit(key);
   while (true) {
     if (tx < ty) {
       if (tx < tz) {
         key[0] = static_cast<octomap::key_type>(key[0] + r.step[0]);
         tx += dx;
-        axis = 0;
       } else {
         key[2] = static_cast<octomap::key_type>(key[2] + r.step[2]);
         tz += dz;
-        axis = 2;
       }
     } else if (ty < tz) {
       key[1] = static_cast<octomap::key_type>(key[1] + r.step[1]);
       ty += dy;
-      axis = 1;
     } else {
       key[2] = static_cast<octomap::key_type>(key[2] + r.step[2]);
       tz += dz;
-      axis = 2;
     }
     if (key == end_key) return;
     // Past the end without meeting its cell (rounding): stop, as OctoMap does.
     if (std::min({tx, ty, tz}) > length) return;
-    visit(key, axis, r.step[axis]);
+    visit(key);
   }
 }
 
@@ -164,6 +157,13 @@ struct RayMarks {
   std::uint64_t key = *last;
   std::uint64_t i = origin_index;
   std::uint64_t last_step = 0;
+  // One step along an axis: its ray parameter, the key and the bit index move on.
+  auto advance = [&](double& t, double t_delta, std::uint64_t key_step, std::uint64_t index_step) {
+    t += t_delta;
+    key += key_step;
+    i += index_step;
+    last_step = key_step;
+  };
   bool inside = true;
   while (true) {
     if (i >= num_bits) {
@@ -181,28 +181,17 @@ struct RayMarks {
       word |= bit;
       *cells++ = key;
     }
+    // TraceRay's choice of axis, ties included.
     if (tx < ty) {
       if (tx < tz) {
-        key += kx;
-        tx += dx;
-        i += ix;
-        last_step = kx;
+        advance(tx, dx, kx, ix);
       } else {
-        key += kz;
-        tz += dz;
-        i += iz;
-        last_step = kz;
+        advance(tz, dz, kz, iz);
       }
     } else if (ty < tz) {
-      key += ky;
-      ty += dy;
-      i += iy;
-      last_step = ky;
+      advance(ty, dy, ky, iy);
     } else {
-      key += kz;
-      tz += dz;
-      i += iz;
-      last_step = kz;
+      advance(tz, dz, kz, iz);
     }
     if (key == end) break;
     if (std::min({tx, ty, tz}) > length) break;
