@@ -12,6 +12,7 @@
 #include <octomap/octomap_types.h>
 
 #include "core/common/check.h"
+#include "core/common/radix_sort.h"
 #include "core/config/config_check.h"
 #include "core/mapping/internal/insertion_scratch.h"
 #include "core/mapping/internal/keys.h"
@@ -541,6 +542,19 @@ std::array<CellKey, 6> OccupancyMap::Neighbors6(const CellKey& key) {
 }
 std::array<CellKey, 18> OccupancyMap::Neighbors18(const CellKey& key) {
   return OffsetKeys(key, NeighborOffsets18());
+}
+
+std::vector<CellKey> OccupancyMap::InOctreeOrder(const std::vector<CellKey>& keys) {
+  std::vector<std::uint64_t> codes;
+  codes.reserve(keys.size());
+  for (const CellKey& k : keys) codes.push_back(Morton(k));
+  std::vector<std::uint64_t> scratch;
+  RadixSort48(&codes, &scratch, 0);
+  codes.erase(std::unique(codes.begin(), codes.end()), codes.end());
+  std::vector<CellKey> sorted;
+  sorted.reserve(codes.size());
+  for (const std::uint64_t code : codes) sorted.push_back(CellKeyOfCode(code));
+  return sorted;
 }
 
 // --- Rays -------------------------------------------------------------------------------------

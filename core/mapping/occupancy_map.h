@@ -222,6 +222,10 @@ class OccupancyMap {
     bool last_found_ = false;  // whether that node is the leaf of last_key_ (else: none)
     std::array<const void*, 17> path_{};  // the octree nodes from the root (depth 0) down
   };
+  // The keys in octree order (Morton order, as CellKeys lists them), each once. A cursor that
+  // looks them up in this order descends each octree node once; in CellKey order (x first), it
+  // re-descends from near the root wherever y or z jumps back.
+  static std::vector<CellKey> InOctreeOrder(const std::vector<CellKey>& keys);
 
   // --- Neighbourhoods --- (no map lookups; the key must not lie on the edge of the key space)
   // The 6 face neighbours, in the order -x, +x, -y, +y, -z, +z.

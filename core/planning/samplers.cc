@@ -97,8 +97,8 @@ std::vector<CellKey> ContourTargets(const OccupancyMap& map,
     return occupied.Contains(mapping::VoxelCellOf(k));
   };
   // The other neighbours, each looked up once (a free cell next to several occupied ones is
-  // listed several times) and in sorted order, where consecutive cells share most of their
-  // octree path.
+  // listed several times) and in octree order, where consecutive cells share most of their
+  // octree path; the targets are sorted by CellKey at the end.
   std::vector<CellKey> neighbors;
   for (const CellKey& key : occupied_keys) {
     if (!Interior(key)) continue;
@@ -107,19 +107,22 @@ std::vector<CellKey> ContourTargets(const OccupancyMap& map,
     }
   }
   OccupancyMap::Cursor cursor(map);
+  // A second cursor for the neighbours of each target: the first one keeps the path of the
+  // candidates, which follow one another in octree order.
+  OccupancyMap::Cursor around(map);
   std::vector<CellKey> targets;
-  for (const CellKey& n : SortedUnique(neighbors)) {
+  for (const CellKey& n : OccupancyMap::InOctreeOrder(neighbors)) {
     if (cursor.State(n) != CellState::kFree) continue;
     if (!sampling_box_W.contains(map.CenterOf(n))) continue;
     // Its neighbours lie in the grown box, so the set knows every occupied one.
     for (const CellKey& m : OccupancyMap::Neighbors6(n)) {
-      if (!is_occupied(m) && cursor.State(m) == CellState::kUnknown) {
+      if (!is_occupied(m) && around.State(m) == CellState::kUnknown) {
         targets.push_back(n);
         break;
       }
     }
   }
-  return targets;
+  return SortedUnique(targets);
 }
 
 Eigen::Vector3d ContourNormal(const OccupancyMap& map, const CellKey& key) {

@@ -694,6 +694,50 @@ TEST(OccupancyMapCursorTest, AnswersAlongARayAndOnAnEmptyMap) {
   EXPECT_EQ(empty_cursor.State(ray[1]), CellState::kUnknown);
 }
 
+// Octree order by its definition: at the highest bit where two keys differ, the child index
+// (x -> 1, y -> 2, z -> 4) of that level decides.
+bool OctreeLess(const CellKey& a, const CellKey& b) {
+  for (int bit = 15; bit >= 0; --bit) {
+    const auto child = [bit](const CellKey& k) {
+      return ((k.x >> bit) & 1) | (((k.y >> bit) & 1) << 1) | (((k.z >> bit) & 1) << 2);
+    };
+    if (child(a) != child(b)) return child(a) < child(b);
+  }
+  return false;
+}
+
+TEST(OccupancyMapOctreeOrderTest, OrdersByChildIndexFromTheTopLevelDown) {
+  const std::vector<CellKey> keys = {{2, 0, 0}, {0, 0, 1}, {1, 1, 1}, {0, 1, 0}, {1, 0, 0}};
+  const std::vector<CellKey> expected = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}, {2, 0, 0}};
+  EXPECT_EQ(OccupancyMap::InOctreeOrder(keys), expected)
+      << "x before y before z within a level; a higher level decides first";
+}
+
+TEST(OccupancyMapOctreeOrderTest, SortsAnyKeysOnceEach) {
+  Rng rng(11);
+  std::vector<CellKey> keys;
+  for (int i = 0; i < 3000; ++i) {
+    keys.push_back({static_cast<std::uint16_t>(32760 + rng.UniformIndex(16)),
+                    static_cast<std::uint16_t>(rng.UniformIndex(65536)),
+                    static_cast<std::uint16_t>(32760 + rng.UniformIndex(16))});
+    if (i % 3 == 0) keys.push_back(keys[rng.UniformIndex(keys.size())]);  // duplicates
+  }
+  std::vector<CellKey> expected = keys;
+  std::sort(expected.begin(), expected.end(), OctreeLess);
+  expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
+  ASSERT_LT(expected.size(), keys.size()) << "the input should hold duplicates";
+  EXPECT_EQ(OccupancyMap::InOctreeOrder(keys), expected);
+  EXPECT_TRUE(OccupancyMap::InOctreeOrder({}).empty());
+}
+
+TEST(OccupancyMapOctreeOrderTest, IsTheOrderOfCellKeys) {
+  const OccupancyMap map = PlaneMap();
+  std::vector<CellKey> cells = map.CellKeys(CellState::kOccupied);
+  ASSERT_GT(cells.size(), 100u);
+  std::vector<CellKey> shuffled(cells.rbegin(), cells.rend());
+  EXPECT_EQ(OccupancyMap::InOctreeOrder(shuffled), cells);
+}
+
 // --- Degenerate input ---------------------------------------------------------------------------
 
 TEST(OccupancyMapDegenerateTest, EmptyCloudIsANoOp) {
