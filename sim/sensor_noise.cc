@@ -165,23 +165,33 @@ void ApplySines(const SineNoiseConfig& config, std::int64_t frame_index, DepthIm
   for (size_t i = 0; i < config.multiplicative.size(); ++i) {
     mul.push_back(tables(config.multiplicative[i], mul_phase[i]));
   }
+  // Per pixel: offset = 0; offset += each additive wave's term, then each multiplicative wave's
+  // z0 * amplitude * (...), in wave order; z = z0 + offset. Computed a row at a time, one wave
+  // after the other over the row, so that the loops over u are vectorised; each pixel's sums are
+  // the same, in the same order.
+  std::vector<double> z0(static_cast<size_t>(width));
+  std::vector<double> offset(static_cast<size_t>(width));
   for (int v = 0; v < height; ++v) {
+    float* row = depth->data() + static_cast<size_t>(v) * width;
     for (int u = 0; u < width; ++u) {
-      float& z = depth->at(u, v);
-      const double z0 = z;
-      double offset = 0.0;
-      for (size_t i = 0; i < add.size(); ++i) {
-        const Tables& t = add[i];
-        offset += config.additive[i].amplitude *
-                  (t.sin_row[v] * t.cos_col[u] + t.cos_row[v] * t.sin_col[u]);
-      }
-      for (size_t i = 0; i < mul.size(); ++i) {
-        const Tables& t = mul[i];
-        offset += z0 * config.multiplicative[i].amplitude *
-                  (t.sin_row[v] * t.cos_col[u] + t.cos_row[v] * t.sin_col[u]);
-      }
-      z = static_cast<float>(z0 + offset);
+      z0[u] = row[u];
+      offset[u] = 0.0;
     }
+    for (size_t i = 0; i < add.size(); ++i) {
+      const double a = config.additive[i].amplitude;
+      const double s = add[i].sin_row[v], c = add[i].cos_row[v];
+      const double* cos_col = add[i].cos_col.data();
+      const double* sin_col = add[i].sin_col.data();
+      for (int u = 0; u < width; ++u) offset[u] += a * (s * cos_col[u] + c * sin_col[u]);
+    }
+    for (size_t i = 0; i < mul.size(); ++i) {
+      const double a = config.multiplicative[i].amplitude;
+      const double s = mul[i].sin_row[v], c = mul[i].cos_row[v];
+      const double* cos_col = mul[i].cos_col.data();
+      const double* sin_col = mul[i].sin_col.data();
+      for (int u = 0; u < width; ++u) offset[u] += z0[u] * a * (s * cos_col[u] + c * sin_col[u]);
+    }
+    for (int u = 0; u < width; ++u) row[u] = static_cast<float>(z0[u] + offset[u]);
   }
 }
 
@@ -232,25 +242,41 @@ void ApplyBlur(const BlurConfig& config, DepthImage* depth) {
   };
   const std::vector<int> column = reflected(width);
   const std::vector<int> row = reflected(height);
-  // Separable: rows into `horizontal`, then columns back into `depth`.
+  // Separable: rows into `horizontal`, then columns back into `depth`. Per pixel, s = 0 and
+  // s += taps[t] * source[t] for t = 0 .. 2r; the passes go one tap at a time over a whole row,
+  // so that the loops over u are vectorised, with each pixel's sum in the same order. Columns
+  // whose taps all lie inside the row read it directly; the others through the mirrored indices.
+  const int inner_lo = std::min(r, width);
+  const int inner_hi = std::max(inner_lo, width - r);
   std::vector<double> horizontal(static_cast<size_t>(width) * height);
   for (int v = 0; v < height; ++v) {
-    for (int u = 0; u < width; ++u) {
-      const int* source = &column[static_cast<size_t>(u) * taps_n];
+    const float* source = depth->data() + static_cast<size_t>(v) * width;
+    double* out = horizontal.data() + static_cast<size_t>(v) * width;
+    const auto mirrored = [&](int u) {
+      const int* index = &column[static_cast<size_t>(u) * taps_n];
       double s = 0.0;
-      for (int t = 0; t < taps_n; ++t) s += taps[t] * depth->at(source[t], v);
-      horizontal[static_cast<size_t>(v) * width + u] = s;
+      for (int t = 0; t < taps_n; ++t) s += taps[t] * source[index[t]];
+      out[u] = s;
+    };
+    for (int u = 0; u < inner_lo; ++u) mirrored(u);
+    for (int u = inner_hi; u < width; ++u) mirrored(u);
+    for (int u = inner_lo; u < inner_hi; ++u) out[u] = 0.0;
+    for (int t = 0; t < taps_n; ++t) {
+      const double w = taps[t];
+      for (int u = inner_lo; u < inner_hi; ++u) out[u] += w * source[u + t - r];
     }
   }
+  std::vector<double> sum(static_cast<size_t>(width));
   for (int v = 0; v < height; ++v) {
     const int* source = &row[static_cast<size_t>(v) * taps_n];
-    for (int u = 0; u < width; ++u) {
-      double s = 0.0;
-      for (int t = 0; t < taps_n; ++t) {
-        s += taps[t] * horizontal[static_cast<size_t>(source[t]) * width + u];
-      }
-      depth->at(u, v) = static_cast<float>(s);
+    std::fill(sum.begin(), sum.end(), 0.0);
+    for (int t = 0; t < taps_n; ++t) {
+      const double w = taps[t];
+      const double* in = horizontal.data() + static_cast<size_t>(source[t]) * width;
+      for (int u = 0; u < width; ++u) sum[u] += w * in[u];
     }
+    float* out = depth->data() + static_cast<size_t>(v) * width;
+    for (int u = 0; u < width; ++u) out[u] = static_cast<float>(sum[u]);
   }
 }
 
