@@ -198,9 +198,9 @@ BENCHMARK(BM_PerceptionCloud)->Unit(benchmark::kMillisecond);
 
 // Inserting the next view's whole cloud (with its fruit flags, from the camera centre) into the
 // recorded occupancy map, as Reconstruction::AddView does. The map is copied before each
-// insertion with the timer paused; copying and freeing it are not timed. A copy starts without
-// the insertion scratch that a trial's map keeps from its previous insertions, so this includes
-// allocating it (tens of MB for such a view): an upper bound on a trial's later insertions.
+// insertion with the timer paused; copying and freeing it are not timed. The assignment keeps the
+// destination's insertion scratch (its visited-cell bitset and lists), so every timed insertion
+// after the first reuses it, as a trial's map does from view to view.
 void BM_OccupancyInsert(benchmark::State& state) {
   Fixture& f = Get();
   const nbv::mapping::OccupancyMap& recorded = f.pipeline->reconstruction().occupancy();

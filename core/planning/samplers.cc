@@ -107,16 +107,13 @@ std::vector<CellKey> ContourTargets(const OccupancyMap& map,
     }
   }
   OccupancyMap::Cursor cursor(map);
-  // A second cursor for the neighbours of each target: the first one keeps the path of the
-  // candidates, which follow one another in octree order.
-  OccupancyMap::Cursor around(map);
   std::vector<CellKey> targets;
   for (const CellKey& n : OccupancyMap::InOctreeOrder(neighbors)) {
     if (cursor.State(n) != CellState::kFree) continue;
     if (!sampling_box_W.contains(map.CenterOf(n))) continue;
     // Its neighbours lie in the grown box, so the set knows every occupied one.
     for (const CellKey& m : OccupancyMap::Neighbors6(n)) {
-      if (!is_occupied(m) && around.State(m) == CellState::kUnknown) {
+      if (!is_occupied(m) && cursor.State(m) == CellState::kUnknown) {
         targets.push_back(n);
         break;
       }
