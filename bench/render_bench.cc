@@ -26,8 +26,11 @@ struct Fixture {
 };
 
 Fixture& Get(const std::string& scenario_file) {
-  static std::map<std::string, Fixture> fixtures;
-  Fixture& f = fixtures[scenario_file];
+  // Never destroyed: with two scenarios' renderers, destroying them from the exit handlers
+  // crashed in OSMesaMakeCurrent (Mesa's own exit-time cleanup, registered after this map was
+  // made, apparently runs first).
+  static auto* const fixtures = new std::map<std::string, Fixture>();
+  Fixture& f = (*fixtures)[scenario_file];
   if (!f.world) {
     f.world =
         nbv::sim::World::Create(LoadScenario(std::string(NBV_SOURCE_DIR) + "/" + scenario_file));
