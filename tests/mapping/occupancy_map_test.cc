@@ -319,45 +319,46 @@ TEST(OccupancyMapRoiTest, OneFruitPointMakesAFruitCell) {
       << "any fruit point makes the cell a fruit cell, counted once";
 }
 
-TEST(OccupancyMapRoiTest, FruitHitsFillingANewBlockAreAllRoi) {
-  // All eight cells of a 2x2x2 block aligned to 2, fruit hits in an empty map: the update pass
-  // applies them to the new block's node as a whole (one merged leaf), and each cell must still
-  // count as ROI.
-  OccupancyMap map;
+// The eight cells of the 2x2x2 block at cells 20-21, 0-1, 0-1 (keys 32788-32789 etc., aligned to
+// 2, so OctoMap can merge them into one node), x fastest.
+std::vector<Eigen::Vector3d> AlignedBlock() {
   std::vector<Eigen::Vector3d> block_W;
   for (int k = 0; k < 2; ++k) {
     for (int j = 0; j < 2; ++j) {
       for (int i = 20; i < 22; ++i) block_W.push_back(Cell(i, j, k));
     }
   }
-  map.Insert(block_W, std::vector<std::uint8_t>(8, 1), kOrigin_W);
-  int block_leaf_size = 0;
+  return block_W;
+}
+
+// The size in cells of the leaf whose lowest cell is min_key's, 0 if no leaf starts there.
+int LeafSizeAt(const OccupancyMap& map, const CellKey& min_key) {
+  int size = 0;
   map.ForEachLeaf([&](const LeafBlock& leaf) {
-    if (leaf.min_key == KeyAt(map, Cell(20))) block_leaf_size = leaf.size_cells;
+    if (leaf.min_key == min_key) size = leaf.size_cells;
   });
-  EXPECT_EQ(block_leaf_size, 2) << "the block is one merged leaf";
+  return size;
+}
+
+TEST(OccupancyMapRoiTest, FruitHitsFillingANewBlockAreAllRoi) {
+  // All eight cells of a 2x2x2 block aligned to 2, fruit hits in an empty map: the update pass
+  // applies them to the new block's node as a whole (one merged leaf), and each cell must still
+  // count as ROI.
+  OccupancyMap map;
+  const std::vector<Eigen::Vector3d> block_W = AlignedBlock();
+  map.Insert(block_W, std::vector<std::uint8_t>(8, 1), kOrigin_W);
+  EXPECT_EQ(LeafSizeAt(map, KeyAt(map, Cell(20))), 2) << "the block is one merged leaf";
   EXPECT_EQ(map.NumRoiCells(), 8u);
   EXPECT_EQ(map.RoiKeys().size(), 8u);
   for (const Eigen::Vector3d& c_W : block_W) EXPECT_TRUE(map.IsRoi(c_W)) << c_W.transpose();
 }
 
 TEST(OccupancyMapRoiTest, MergedCellsKeepTheirRoiValues) {
-  // A 2x2x2 block of cells that OctoMap could merge (keys 32788-32789 etc., aligned to 2).
+  // A 2x2x2 block of cells that OctoMap could merge.
   OccupancyMap map;
-  std::vector<Eigen::Vector3d> block_W;
-  for (int k = 0; k < 2; ++k) {
-    for (int j = 0; j < 2; ++j) {
-      for (int i = 20; i < 22; ++i) block_W.push_back(Cell(i, j, k));
-    }
-  }
+  const std::vector<Eigen::Vector3d> block_W = AlignedBlock();
   const CellKey block_key = KeyAt(map, Cell(20));
-  auto leaf_at_block = [&]() {
-    int size = 0;
-    map.ForEachLeaf([&](const LeafBlock& leaf) {
-      if (leaf.min_key == block_key) size = leaf.size_cells;
-    });
-    return size;
-  };
+  auto leaf_at_block = [&]() { return LeafSizeAt(map, block_key); };
   // View 1: same occupancy for all eight, ROI +0.847 for four, -0.405 for the others.
   map.Insert(block_W, {1, 1, 1, 1, 0, 0, 0, 0}, kOrigin_W);
   EXPECT_EQ(leaf_at_block(), 1) << "equal occupancy but different ROI: must not merge";
@@ -694,18 +695,6 @@ TEST(OccupancyMapCursorTest, AnswersAlongARayAndOnAnEmptyMap) {
   EXPECT_EQ(empty_cursor.State(ray[1]), CellState::kUnknown);
 }
 
-// Octree order by its definition: at the highest bit where two keys differ, the child index
-// (x -> 1, y -> 2, z -> 4) of that level decides.
-bool OctreeLess(const CellKey& a, const CellKey& b) {
-  for (int bit = 15; bit >= 0; --bit) {
-    const auto child = [bit](const CellKey& k) {
-      return ((k.x >> bit) & 1) | (((k.y >> bit) & 1) << 1) | (((k.z >> bit) & 1) << 2);
-    };
-    if (child(a) != child(b)) return child(a) < child(b);
-  }
-  return false;
-}
-
 TEST(OccupancyMapOctreeOrderTest, OrdersByChildIndexFromTheTopLevelDown) {
   const std::vector<CellKey> keys = {{2, 0, 0}, {0, 0, 1}, {1, 1, 1}, {0, 1, 0}, {1, 0, 0}};
   const std::vector<CellKey> expected = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}, {2, 0, 0}};
@@ -723,7 +712,7 @@ TEST(OccupancyMapOctreeOrderTest, SortsAnyKeysOnceEach) {
     if (i % 3 == 0) keys.push_back(keys[rng.UniformIndex(keys.size())]);  // duplicates
   }
   std::vector<CellKey> expected = keys;
-  std::sort(expected.begin(), expected.end(), OctreeLess);
+  std::sort(expected.begin(), expected.end(), MortonLess);
   expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
   ASSERT_LT(expected.size(), keys.size()) << "the input should hold duplicates";
   EXPECT_EQ(OccupancyMap::InOctreeOrder(keys), expected);
