@@ -216,12 +216,16 @@ class SeededRrtConnect final : public og::RRTConnect {
 
 // ---- Shortcutting --------------------------------------------------------------------------
 
+// Simplifying a found path tries segments of which many fail, and no budget counts its checks:
+// coarse to fine finds a failing segment's obstacle in fewer checks, with the same answers.
+constexpr SegmentOrder kSimplifyOrder = SegmentOrder::kCoarseToFine;
+
 // Drops vertex i + 1 wherever vertex i connects to i + 2 (one pass, greedy from the start).
 void DropVertices(CountingValidity* validity, double resolution, Path* path) {
   size_t i = 0;
   while (i + 2 < path->size()) {
     if (SegmentValid(validity->validity(), (*path)[i], (*path)[i + 2], resolution,
-                     validity->checks())) {
+                     validity->checks(), kSimplifyOrder)) {
       path->erase(path->begin() + static_cast<std::ptrdiff_t>(i) + 1);
     } else {
       ++i;
@@ -279,9 +283,9 @@ void Shortcut(CountingValidity* validity, const PathPlannerConfig& config, Rng& 
     // A partial segment that is a whole one (or none) is valid already.
     const auto part_valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b, size_t k) {
       if (a == b || (a == (*path)[k] && b == (*path)[k + 1])) return true;
-      return SegmentValid(v, a, b, r, validity->checks());
+      return SegmentValid(v, a, b, r, validity->checks(), kSimplifyOrder);
     };
-    const bool ok = SegmentValid(v, p1, p2, r, validity->checks()) &&
+    const bool ok = SegmentValid(v, p1, p2, r, validity->checks(), kSimplifyOrder) &&
                     part_valid((*path)[k1], p1, k1) && part_valid(p2, (*path)[k2 + 1], k2);
     if (!ok) {
       ++failed;
@@ -411,7 +415,7 @@ const char* PlanOutcomeName(PlanOutcome outcome) {
 }
 
 bool SegmentValid(const StateValidity& validity, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
-                  double resolution, std::int64_t* checks) {
+                  double resolution, std::int64_t* checks, SegmentOrder order) {
   NBV_CHECK(resolution > 0.0);
   NBV_CHECK(a.size() == b.size());
   // Canonical direction: b-a checks the same states as a-b.
@@ -432,9 +436,20 @@ bool SegmentValid(const StateValidity& validity, const Eigen::VectorXd& a, const
     if (steps == 0) break;
   }
   const Eigen::VectorXd delta = to - from;
-  for (int i = 1; ok && i < steps; ++i) {
+  const auto valid_at = [&](int i) {
     ++made;
-    ok = validity.IsValid(from + delta * (static_cast<double>(i) / steps));
+    return validity.IsValid(from + delta * (static_cast<double>(i) / steps));
+  };
+  if (order == SegmentOrder::kSequential) {
+    for (int i = 1; ok && i < steps; ++i) ok = valid_at(i);
+  } else {
+    // Strides halving from the smallest power of two with 2 stride >= steps: each pass checks the
+    // odd multiples of its stride, so every 0 < i < steps comes once.
+    int stride = 1;
+    while (2 * stride < steps) stride *= 2;
+    for (; ok && stride >= 1; stride /= 2) {
+      for (int i = stride; ok && i < steps; i += 2 * stride) ok = valid_at(i);
+    }
   }
   if (checks != nullptr) *checks += made;
   return ok;

@@ -92,10 +92,19 @@ PlanResult PlanPath(const StateValidity& validity, const Eigen::VectorXd& start,
                     const Eigen::VectorXd& goal, const PathPlannerConfig& config,
                     std::uint64_t seed);
 
+// The order in which SegmentValid checks the states between a segment's ends. Both orders check
+// the same states and give the same answer; they differ in how many checks a segment that fails
+// takes before its first invalid state.
+enum class SegmentOrder {
+  kSequential,  // from one end to the other (the path search's edges: its check budget counts them)
+  kCoarseToFine  // the midpoint, then the quarter points, then the eighths, ...
+};
+
 // Whether the straight segment a-b is valid at `resolution`: both ends and states at most
-// `resolution` apart between them, checked in a canonical order so that a-b and b-a check the
-// same states. Adds the IsValid calls made to *checks when not null.
+// `resolution` apart between them, from a canonical end so that a-b and b-a check the same
+// states, the ends first. Adds the IsValid calls made to *checks when not null.
 bool SegmentValid(const StateValidity& validity, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
-                  double resolution, std::int64_t* checks = nullptr);
+                  double resolution, std::int64_t* checks = nullptr,
+                  SegmentOrder order = SegmentOrder::kSequential);
 
 }  // namespace nbv::motion

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "core/motion/robot_model.h"
 #include "core/motion/validity.h"
@@ -86,6 +88,27 @@ std::string FirstInvalid(const StateValidity& validity, const std::vector<Eigen:
     }
   }
   return "";
+}
+
+// Free everywhere; records every state it is asked about.
+class RecordingChecker final : public CollisionChecker {
+ public:
+  bool InCollision(const Eigen::VectorXd& q) const override {
+    asked.push_back(q);
+    return false;
+  }
+  std::string name() const override { return "recording"; }
+  mutable std::vector<Eigen::VectorXd> asked;
+};
+
+// The index i of each recorded state from + (to - from) * i / steps, read from dof 0.
+std::vector<int> StepIndices(const std::vector<Eigen::VectorXd>& asked, const Eigen::VectorXd& from,
+                             const Eigen::VectorXd& to, int steps) {
+  std::vector<int> indices;
+  for (const Eigen::VectorXd& q : asked) {
+    indices.push_back(static_cast<int>(std::lround((q[0] - from[0]) / (to[0] - from[0]) * steps)));
+  }
+  return indices;
 }
 
 double Length(const std::vector<Eigen::VectorXd>& path) {
@@ -276,6 +299,76 @@ TEST_F(PathPlannerTest, SegmentValidChecksTheSameStatesInBothDirections) {
   std::int64_t free_checks = 0;
   EXPECT_TRUE(SegmentValid(validity_, start_, goal_, 0.5, &free_checks));
   EXPECT_EQ(free_checks, static_cast<int>(std::ceil((goal_ - start_).norm() / 0.5)) + 1);
+}
+
+TEST_F(PathPlannerTest, CoarseToFineChecksTheEndsThenHalvesTheStride) {
+  // start_ < goal_ lexicographically, so start_ is the canonical first end. Its length over 8
+  // steps: ends 0 and 8, then 4, then 2 and 6, then the odd ones.
+  RecordingChecker recorder;
+  StateValidity validity(robot_);
+  validity.Add(&recorder);
+  const double length = (goal_ - start_).norm();
+  ASSERT_TRUE(
+      SegmentValid(validity, start_, goal_, length / 7.5, nullptr, SegmentOrder::kCoarseToFine));
+  EXPECT_EQ(StepIndices(recorder.asked, start_, goal_, 8),
+            (std::vector<int>{0, 8, 4, 2, 6, 1, 3, 5, 7}));
+  // 6 steps: the stride starts at 4, the smallest power of two with 2 stride >= 6.
+  recorder.asked.clear();
+  ASSERT_TRUE(
+      SegmentValid(validity, start_, goal_, length / 5.5, nullptr, SegmentOrder::kCoarseToFine));
+  EXPECT_EQ(StepIndices(recorder.asked, start_, goal_, 6), (std::vector<int>{0, 6, 4, 2, 1, 3, 5}));
+}
+
+TEST_F(PathPlannerTest, CoarseToFineChecksTheSequentialStatesEachOnce) {
+  RecordingChecker recorder;
+  StateValidity validity(robot_);
+  validity.Add(&recorder);
+  const double length = (goal_ - start_).norm();
+  for (int steps = 1; steps <= 70; ++steps) {
+    const double resolution = length / (steps - 0.5);
+    recorder.asked.clear();
+    std::int64_t sequential_checks = 0;
+    ASSERT_TRUE(SegmentValid(validity, goal_, start_, resolution, &sequential_checks));
+    std::vector<Eigen::VectorXd> sequential = recorder.asked;
+    recorder.asked.clear();
+    std::int64_t coarse_checks = 0;
+    ASSERT_TRUE(SegmentValid(validity, goal_, start_, resolution, &coarse_checks,
+                             SegmentOrder::kCoarseToFine));
+    ASSERT_EQ(coarse_checks, sequential_checks) << steps << " steps";
+    ASSERT_EQ(recorder.asked.size(), sequential.size()) << steps << " steps";
+    // The same states, bit for bit, each once.
+    const auto less = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+      return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(),
+                                          b.data() + b.size());
+    };
+    std::sort(sequential.begin(), sequential.end(), less);
+    std::sort(recorder.asked.begin(), recorder.asked.end(), less);
+    EXPECT_EQ(recorder.asked, sequential) << steps << " steps";
+    EXPECT_EQ(std::adjacent_find(recorder.asked.begin(), recorder.asked.end()),
+              recorder.asked.end())
+        << "a state checked twice at " << steps << " steps";
+  }
+}
+
+TEST_F(PathPlannerTest, CoarseToFineGivesTheSequentialAnswerWithFewerChecksOnABlockedLine) {
+  // Pan sweeps from -1.2 to 1.2 at lift -1.57; a box over pan (c - 0.05, c + 0.05) blocks a
+  // stretch of it wherever c lies, or nothing when c is beyond the segment.
+  std::int64_t sequential_total = 0;
+  std::int64_t coarse_total = 0;
+  for (double c = -1.3; c <= 1.3; c += 0.1) {
+    const JointBox box(Q(c - 0.05, -2.1, -10, -10, -10, -10), Q(c + 0.05, -1.0, 10, 10, 10, 10));
+    StateValidity validity(robot_);
+    validity.Add(&box);
+    std::int64_t sequential = 0;
+    std::int64_t coarse = 0;
+    const bool expected = SegmentValid(validity, start_, goal_, 0.01, &sequential);
+    EXPECT_EQ(SegmentValid(validity, start_, goal_, 0.01, &coarse, SegmentOrder::kCoarseToFine),
+              expected)
+        << "box at pan " << c;
+    sequential_total += sequential;
+    coarse_total += coarse;
+  }
+  EXPECT_LT(coarse_total, sequential_total) << "coarse to fine should find the boxes sooner";
 }
 
 }  // namespace
