@@ -21,11 +21,11 @@ bool IsPlantLabel(int label) {
   return label == labels::kStem || label == labels::kLeaf || labels::IsFruit(label);
 }
 
-// Distance from p to the box (0 inside).
-double BoxDistance(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& p) {
+// Squared distance from p to the box (0 inside); BoxDistance is its square root.
+double SquaredBoxDistance(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& p) {
   const Eigen::Vector3d outside =
       (box.min() - p).cwiseMax(p - box.max()).cwiseMax(Eigen::Vector3d::Zero());
-  return outside.norm();
+  return outside.squaredNorm();
 }
 
 }  // namespace
@@ -63,23 +63,28 @@ struct TrajectoryExecutor::Impl {
   double Evaluate(std::vector<int>* touched) const {
     touched->clear();
     double gap = std::numeric_limits<double>::infinity();
-    for (const PlantGroup& plant : plants) {
-      for (int r : robot_geoms) {
-        const Eigen::Vector3d center = scene.GeomCenter(r);
-        const double radius = scene.GeomRadius(r);
-        const double d = BoxDistance(plant.box, center) - radius;
-        gap = std::min(gap, d);
-        if (d > 0.0) continue;
+    for (int r : robot_geoms) {
+      const Eigen::Vector3d center = scene.GeomCenter(r);
+      const double radius = scene.GeomRadius(r);
+      // Every sphere of a plant or chunk lies in its box, so one the robot geom's sphere does not
+      // reach fails Touching's own bounding-sphere test: skipping it changes nothing. The test is
+      // on squared distances with a 1 um slack, far beyond their rounding.
+      const double reach_squared = (radius + 1e-6) * (radius + 1e-6);
+      double nearest_squared = std::numeric_limits<double>::infinity();
+      for (const PlantGroup& plant : plants) {
+        const double plant_squared = SquaredBoxDistance(plant.box, center);
+        nearest_squared = std::min(nearest_squared, plant_squared);
+        if (plant_squared > reach_squared) continue;
         for (const Chunk& chunk : plant.chunks) {
-          // Every sphere of the chunk lies in its box, so one the robot geom's sphere does not
-          // reach fails Touching's own bounding-sphere test (kept with a 1 um slack for
-          // rounding): skipping the chunk changes nothing.
-          if (BoxDistance(chunk.box, center) > radius + 1e-6) continue;
+          if (SquaredBoxDistance(chunk.box, center) > reach_squared) continue;
           for (int p : chunk.geoms) {
             if (Collidable(r, p) && scene.Touching(r, p, 0.0)) touched->push_back(p);
           }
         }
       }
+      // The nearest plant box's distance minus the radius: the square root is monotone, so this
+      // is the least of the plants' sqrt(d^2) - radius, bit for bit.
+      gap = std::min(gap, std::sqrt(nearest_squared) - radius);
     }
     std::sort(touched->begin(), touched->end());
     touched->erase(std::unique(touched->begin(), touched->end()), touched->end());
