@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "bench/view_ring.h"
+#include "core/common/eigen_blocking.h"
 #include "core/common/rng.h"
 #include "core/completion/shape_tracker.h"
 #include "core/geometry/point_cloud.h"
@@ -99,6 +100,7 @@ nbv::PointCloud PerceptionCloud(const Fixture& f, const View& view,
 Fixture& Get() {
   static Fixture& f = *new Fixture;
   if (f.world) return f;
+  nbv::PinEigenBlocking();  // the trial's own numbers, as nbvsc computes them
   f.world = nbv::sim::World::Create(
       nbv::sim::LoadScenario(std::string(NBV_SOURCE_DIR) + "/scenarios/scenario3.yaml"));
   f.pipeline = std::make_unique<harness::ViewPipeline>(*f.world, f.config.reconstruction,

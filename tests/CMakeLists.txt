@@ -1,4 +1,4 @@
-nbv_add_test(common_test SOURCES common/radix_sort_test.cc common/rng_test.cc
+nbv_add_test(common_test SOURCES common/eigen_blocking_test.cc common/radix_sort_test.cc common/rng_test.cc
   DEPS nbv_common)
 nbv_add_test(geometry_test SOURCES geometry/triangle_mesh_test.cc geometry/intrinsics_test.cc
   geometry/kd_tree_test.cc geometry/radius_grid_test.cc geometry/voxel_set_test.cc

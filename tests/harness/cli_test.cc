@@ -7,6 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <Eigen/Core>
+
+#include "core/common/eigen_blocking.h"
 #include "core/config/csv_archive.h"
 #include "core/config/json_archive.h"
 #include "experiments/harness/commands/cli_options.h"
@@ -44,6 +47,15 @@ TEST(CliTest, HelpListsCommands) {
   EXPECT_NE(run.out.find("render"), std::string::npos);
   EXPECT_NE(run.out.find("scenario"), std::string::npos);
   EXPECT_EQ(Cli({"render", "--help"}).code, 0);
+}
+
+TEST(CliTest, PinsEigensBlockingBeforeAnyCommand) {
+  Eigen::setCpuCacheSizes(1024, 2048, 4096);  // as if the machine had tiny caches
+  Cli({"help"});
+  const EigenCacheSizes in_use = EigenCacheSizesInUse();
+  EXPECT_EQ(in_use.l1, kPinnedEigenCaches.l1);
+  EXPECT_EQ(in_use.l2, kPinnedEigenCaches.l2);
+  EXPECT_EQ(in_use.l3, kPinnedEigenCaches.l3);
 }
 
 TEST(CliTest, NoCommandOrUnknownCommandIsUsageError) {

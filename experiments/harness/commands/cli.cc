@@ -2,6 +2,7 @@
 #include <map>
 #include <ostream>
 
+#include "core/common/eigen_blocking.h"
 #include "experiments/harness/commands.h"
 #include "experiments/harness/commands/cli_options.h"
 
@@ -31,6 +32,7 @@ const char* kHelp =
 }  // namespace
 
 int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  PinEigenBlocking();  // before any product: results must not depend on the machine's caches
   if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
     out << kHelp;
     return args.empty() ? 2 : 0;
