@@ -3,7 +3,8 @@
 median / max) and peak memory (max), from the runner's status.csv, plus the totals and, from
 invocations.csv, the wall time of the runner invocations that ran them; then, per cell, the
 median per view of each stage's wall time (the `_ms` columns of the trials' views.csv) and their
-share of the trials' wall time, and each `_ms` column summed over all complete trials.
+share of the trials' wall time, the medians of mapping_ms's parts (the `mapping_*_ms` columns,
+where the trials have them), and each `_ms` column summed over all complete trials.
 
 usage: run-stats.py DIR   (the --out folder of `nbvsc run`)
 """
@@ -55,6 +56,15 @@ def main(args):
     return 0
 
 
+# Columns that are parts of another one (mapping_ms), not stages of the partition.
+def is_part(column):
+    return column.startswith("mapping_") and column != "mapping_ms"
+
+
+MAPPING_PARTS = ["mapping_tsdf_ms", "mapping_occupancy_ms", "mapping_surface_ms",
+                 "mapping_completion_ms", "mapping_refit_ms"]
+
+
 def print_stages(out_dir, rows):
     per_cell = {}
     for r in rows:
@@ -71,7 +81,8 @@ def print_stages(out_dir, rows):
         cell = per_cell.setdefault((r["scenario"], r["planner"]),
                                    {"views": [], "columns": 0.0, "wall": 0.0, "after": 0.0})
         cell["views"] += views
-        stage_columns = [k for k in views[0] if k.endswith("_ms") and k != "failed_motion_ms"]
+        stage_columns = [k for k in views[0]
+                         if k.endswith("_ms") and k != "failed_motion_ms" and not is_part(k)]
         cell["columns"] += sum(float(v[k] or 0) for v in views for k in stage_columns) / 1000
         cell["after"] += summary["timing"].get("after_last_view_ms", 0.0) / 1000
         cell["wall"] += summary["wall_time_s"]
@@ -105,6 +116,20 @@ def print_stages(out_dir, rows):
         share_all = 100 * (cell["columns"] + cell["after"]) / cell["wall"] if cell["wall"] else 0
         print("| %s | %s | %d | %s | %.1f %% (%.1f %%) |" % (scenario, planner, len(views),
                                                           " | ".join(medians), share, share_all))
+    parted = [(key, cell) for key, cell in per_cell.items()
+              if cell["views"] and all(p in cell["views"][0] for p in MAPPING_PARTS)]
+    if parted:
+        print()
+        print("mapping_ms in parts, medians over the cell's views (ms); the rest of mapping_ms is "
+              "the fruit mask, the cloud and the self-filter:")
+        print()
+        print("| scenario | planner | mapping | " +
+              " | ".join(p[len("mapping_"):-3] for p in MAPPING_PARTS) + " |")
+        print("|---|---|---|" + "---|" * len(MAPPING_PARTS))
+        for (scenario, planner), cell in parted:
+            medians = ["%.1f" % statistics.median(float(v[c]) for v in cell["views"])
+                       for c in ["mapping_ms"] + MAPPING_PARTS]
+            print("| %s | %s | %s |" % (scenario, planner, " | ".join(medians)))
     print()
     print("Each views.csv column summed over the complete trials (s): " +
           ", ".join("%s %.1f" % (k, x) for k, x in sorted(sums.items(), key=lambda kx: -kx[1])))

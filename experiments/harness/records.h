@@ -74,6 +74,13 @@ struct ViewRecord {
   double evaluation_ms = 0.0;  // matching the fits to the ground truth, the metrics
   double obstacles_ms = 0.0;   // the occupied-cell snapshot for the motion planner
   double output_ms = 0.0;      // writing views.csv after the previous view, the progress line
+  // Parts of mapping_ms (not counted again in the partition): the stages of Reconstruction's
+  // AddView (ViewTiming); the rest of mapping_ms is the fruit mask, the cloud and the self-filter.
+  double mapping_tsdf_ms = 0.0;        // fruit outlier filter and TSDF integration
+  double mapping_occupancy_ms = 0.0;   // occupancy insertion
+  double mapping_surface_ms = 0.0;     // TSDF surface extraction
+  double mapping_completion_ms = 0.0;  // shape completion of the active set (the 1 s loop)
+  double mapping_refit_ms = 0.0;       // the inactive set's refits that were due (the 4 s loop)
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -112,6 +119,11 @@ struct ViewRecord {
     a->Visit("evaluation_ms", &evaluation_ms);
     a->Visit("obstacles_ms", &obstacles_ms);
     a->Visit("output_ms", &output_ms);
+    a->Visit("mapping_tsdf_ms", &mapping_tsdf_ms);
+    a->Visit("mapping_occupancy_ms", &mapping_occupancy_ms);
+    a->Visit("mapping_surface_ms", &mapping_surface_ms);
+    a->Visit("mapping_completion_ms", &mapping_completion_ms);
+    a->Visit("mapping_refit_ms", &mapping_refit_ms);
   }
 };
 

@@ -200,6 +200,11 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
         const SensedView sensed = pipeline->Sense(q, T_W_C, plan_length_s, sensor_rng);
         row.render_ms = sensed.render_ms;
         row.mapping_ms = sensed.mapping_ms;
+        row.mapping_tsdf_ms = sensed.stages.tsdf_ms;
+        row.mapping_occupancy_ms = sensed.stages.occupancy_ms;
+        row.mapping_surface_ms = sensed.stages.surface_ms;
+        row.mapping_completion_ms = sensed.stages.completion_ms;
+        row.mapping_refit_ms = sensed.stages.inactive_refit_ms;
         row.evaluation_ms = sensed.evaluation_ms;
         row.metrics = pipeline->evaluation().summary;
         row.clusters = static_cast<int>(reconstruction.tracker().shapes().size());
