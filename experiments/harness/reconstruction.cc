@@ -28,6 +28,9 @@ ViewTiming Reconstruction::AddView(const PointCloud& cloud_W, const PointCloud& 
   }
   Stopwatch stopwatch;
   fruit_W = perception::StatisticalOutlierFilter(fruit_W, fruit_filter_);
+  timing.outlier_filter_ms = stopwatch.ElapsedMs();
+
+  stopwatch.Restart();
   tsdf_.Integrate(fruit_W, T_W_C);
   timing.tsdf_ms = stopwatch.ElapsedMs();
 

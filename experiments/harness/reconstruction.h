@@ -38,8 +38,9 @@ struct ReconstructionConfig {
 
 // Wall time of each stage of one view, milliseconds.
 struct ViewTiming {
-  double tsdf_ms = 0.0;     // outlier filter and integration of the fruit points
-  double surface_ms = 0.0;  // TSDF surface extraction
+  double outlier_filter_ms = 0.0;  // the statistical outlier filter of the fruit points
+  double tsdf_ms = 0.0;            // integration of the kept fruit points
+  double surface_ms = 0.0;         // TSDF surface extraction
   double occupancy_ms = 0.0;
   // Shape completion, the paper's 1 s loop: clustering, fits of the active set, missing surfaces.
   double completion_ms = 0.0;

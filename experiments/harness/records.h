@@ -76,11 +76,12 @@ struct ViewRecord {
   double output_ms = 0.0;      // writing views.csv after the previous view, the progress line
   // Parts of mapping_ms (not counted again in the partition): the stages of Reconstruction's
   // AddView (ViewTiming); the rest of mapping_ms is the fruit mask, the cloud and the self-filter.
-  double mapping_tsdf_ms = 0.0;        // fruit outlier filter and TSDF integration
-  double mapping_occupancy_ms = 0.0;   // occupancy insertion
-  double mapping_surface_ms = 0.0;     // TSDF surface extraction
-  double mapping_completion_ms = 0.0;  // shape completion of the active set (the 1 s loop)
-  double mapping_refit_ms = 0.0;       // the inactive set's refits that were due (the 4 s loop)
+  double mapping_outlier_filter_ms = 0.0;  // the fruit points' statistical outlier filter
+  double mapping_tsdf_ms = 0.0;            // TSDF integration of the kept fruit points
+  double mapping_occupancy_ms = 0.0;       // occupancy insertion
+  double mapping_surface_ms = 0.0;         // TSDF surface extraction
+  double mapping_completion_ms = 0.0;      // shape completion of the active set (the 1 s loop)
+  double mapping_refit_ms = 0.0;           // the inactive set's refits that were due (the 4 s loop)
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -119,6 +120,7 @@ struct ViewRecord {
     a->Visit("evaluation_ms", &evaluation_ms);
     a->Visit("obstacles_ms", &obstacles_ms);
     a->Visit("output_ms", &output_ms);
+    a->Visit("mapping_outlier_filter_ms", &mapping_outlier_filter_ms);
     a->Visit("mapping_tsdf_ms", &mapping_tsdf_ms);
     a->Visit("mapping_occupancy_ms", &mapping_occupancy_ms);
     a->Visit("mapping_surface_ms", &mapping_surface_ms);
@@ -139,6 +141,7 @@ struct ReconstructViewRecord {
   int shapes = 0;             // tracked shapes (clusters)
   EvaluationMetrics metrics;  // after this view (flattened into the row)
   double render_ms = 0.0;
+  double outlier_filter_ms = 0.0;
   double tsdf_ms = 0.0;
   double surface_ms = 0.0;
   double occupancy_ms = 0.0;
@@ -156,6 +159,7 @@ struct ReconstructViewRecord {
     a->Visit("shapes", &shapes);
     metrics.Serialize(a);
     a->Visit("render_ms", &render_ms);
+    a->Visit("outlier_filter_ms", &outlier_filter_ms);
     a->Visit("tsdf_ms", &tsdf_ms);
     a->Visit("surface_ms", &surface_ms);
     a->Visit("occupancy_ms", &occupancy_ms);

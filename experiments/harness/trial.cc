@@ -200,6 +200,7 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
         const SensedView sensed = pipeline->Sense(q, T_W_C, plan_length_s, sensor_rng);
         row.render_ms = sensed.render_ms;
         row.mapping_ms = sensed.mapping_ms;
+        row.mapping_outlier_filter_ms = sensed.stages.outlier_filter_ms;
         row.mapping_tsdf_ms = sensed.stages.tsdf_ms;
         row.mapping_occupancy_ms = sensed.stages.occupancy_ms;
         row.mapping_surface_ms = sensed.stages.surface_ms;

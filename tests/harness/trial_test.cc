@@ -156,6 +156,27 @@ TEST(TrialTest, ViewRowsCountClustersAndNameTheTargetOfTargetedViews) {
   EXPECT_GT(targeted, 0) << "NBV-SC's scenario 1 trial aims at a missing surface";
 }
 
+// The mapping_*_ms columns time stretches inside mapping_ms's stopwatch, one after another.
+TEST(TrialTest, MappingPartsAreWithinMappingMs) {
+  const std::string dir = testing::MakeTempDir("trial_mapping_parts");
+  const TrialResult result =
+      RunShortTrial(Scenario1(), ShortTrial(planning::PlannerType::kRvp, 4.0), dir, 0);
+  const auto rows = config::FromCsv<ViewRecord>(ReadText(dir + "/views.csv"), "views.csv");
+  ASSERT_FALSE(rows.empty()) << result.end_reason;
+  for (const ViewRecord& r : rows) {
+    const double parts[] = {r.mapping_outlier_filter_ms, r.mapping_tsdf_ms,
+                            r.mapping_occupancy_ms,      r.mapping_surface_ms,
+                            r.mapping_completion_ms,     r.mapping_refit_ms};
+    double sum = 0.0;
+    for (const double part : parts) {
+      EXPECT_GE(part, 0.0) << "view " << r.view;
+      sum += part;
+    }
+    EXPECT_GT(r.mapping_occupancy_ms, 0.0) << "view " << r.view << ": every view is inserted";
+    EXPECT_LE(sum, r.mapping_ms) << "view " << r.view << ": the parts exceed the whole";
+  }
+}
+
 // A fruit mask that accepts no pixel: nothing is ever detected, and no metric of the detected
 // fruits has a value. No data must never read as a perfect score (0 mm of Chamfer).
 TEST(TrialTest, TrialThatDetectsNothingWritesNoDataRatherThanZeros) {

@@ -63,6 +63,7 @@ std::string TimingReport(const std::vector<ViewTiming>& timings) {
            (target_ms > 0 ? " (target <= " + Fixed(target_ms, 0) + ")" : "");
   };
   return "timing per view, single-threaded, median / max: " +
+         stage("outlier filter", &ViewTiming::outlier_filter_ms, 0) + ", " +
          stage("tsdf", &ViewTiming::tsdf_ms, 10) + ", " +
          stage("occupancy", &ViewTiming::occupancy_ms, 80) + ", " +
          stage("completion of the active set", &ViewTiming::completion_ms, 40) + "; " +
@@ -115,6 +116,7 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out, std:
     r.shapes = static_cast<int>(reconstruction.tracker().shapes().size());
     r.metrics = s;
     r.render_ms = sensed.render_ms;
+    r.outlier_filter_ms = timing.outlier_filter_ms;
     r.tsdf_ms = timing.tsdf_ms;
     r.surface_ms = timing.surface_ms;
     r.occupancy_ms = timing.occupancy_ms;
@@ -125,9 +127,10 @@ int RunReconstruct(const std::vector<std::string>& args, std::ostream& out, std:
         << Percent(s.mean_accuracy_fitted) << " / " << Percent(s.mean_accuracy_mesh) << "          "
         << Millimetres(s.chamfer_reconstruction_to_truth_mm) << " / "
         << Millimetres(s.chamfer_truth_to_reconstruction_mm) << "          " << r.shapes
-        << "   (tsdf " << Fixed(timing.tsdf_ms, 1) << " ms, occupancy "
-        << Fixed(timing.occupancy_ms, 1) << " ms, completion " << Fixed(timing.completion_ms, 1)
-        << " ms, inactive refits " << Fixed(timing.inactive_refit_ms, 1) << " ms)\n";
+        << "   (outlier filter " << Fixed(timing.outlier_filter_ms, 1) << " ms, tsdf "
+        << Fixed(timing.tsdf_ms, 1) << " ms, occupancy " << Fixed(timing.occupancy_ms, 1)
+        << " ms, completion " << Fixed(timing.completion_ms, 1) << " ms, inactive refits "
+        << Fixed(timing.inactive_refit_ms, 1) << " ms)\n";
   }
 
   const Reconstruction& reconstruction = pipeline.reconstruction();
