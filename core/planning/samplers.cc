@@ -96,21 +96,23 @@ std::vector<CellKey> ContourTargets(const OccupancyMap& map,
   const auto is_occupied = [&](const CellKey& k) {
     return occupied.Contains(mapping::VoxelCellOf(k));
   };
-  // The other neighbours, each looked up once (a free cell next to several occupied ones is
-  // listed several times) and in octree order, where consecutive cells share most of their
-  // octree path; the targets are sorted by CellKey at the end.
+  // The other neighbours whose centres lie in the sampling box, each looked up once (a free cell
+  // next to several occupied ones is listed several times) and in octree order, where
+  // consecutive cells share most of their octree path; the targets are sorted by CellKey at the
+  // end.
   std::vector<CellKey> neighbors;
   for (const CellKey& key : occupied_keys) {
     if (!Interior(key)) continue;
     for (const CellKey& n : OccupancyMap::Neighbors6(key)) {
-      if (Interior(n) && !is_occupied(n)) neighbors.push_back(n);
+      if (Interior(n) && !is_occupied(n) && sampling_box_W.contains(map.CenterOf(n))) {
+        neighbors.push_back(n);
+      }
     }
   }
   OccupancyMap::Cursor cursor(map);
   std::vector<CellKey> targets;
   for (const CellKey& n : OccupancyMap::InOctreeOrder(neighbors)) {
     if (cursor.State(n) != CellState::kFree) continue;
-    if (!sampling_box_W.contains(map.CenterOf(n))) continue;
     // Its neighbours lie in the grown box, so the set knows every occupied one.
     for (const CellKey& m : OccupancyMap::Neighbors6(n)) {
       if (!is_occupied(m) && cursor.State(m) == CellState::kUnknown) {
