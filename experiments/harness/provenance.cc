@@ -14,6 +14,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <set>
+#include <sstream>
 
 #include "core/common/error.h"
 #include "core/common/rng.h"
@@ -58,6 +60,25 @@ std::string CpuModel() {
     const size_t colon = line.find(':');
     if (colon == std::string::npos) continue;
     if (Trim(line.substr(0, colon)) == "model name") return Trim(line.substr(colon + 1));
+  }
+  return "";
+}
+
+// The CPU features of /proc/cpuinfo's first "flags" line that glibc's x86-64 libm dispatches on.
+std::string CpuMathFeatures() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    const size_t colon = line.find(':');
+    if (colon == std::string::npos || Trim(line.substr(0, colon)) != "flags") continue;
+    std::istringstream flags(line.substr(colon + 1));
+    std::set<std::string> present;
+    for (std::string flag; flags >> flag;) present.insert(flag);
+    std::string out;
+    for (const char* feature : {"avx2", "fma", "fma4"}) {
+      if (present.count(feature) != 0) out += (out.empty() ? "" : " ") + std::string(feature);
+    }
+    return out.empty() ? "none" : out;
   }
   return "";
 }
@@ -157,6 +178,7 @@ Provenance GatherProvenance() {
                     std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION);
   p.yaml_cpp_version = OrUnknown(NBV_YAML_CPP_VERSION);
   p.cpu_model = OrUnknown(CpuModel());
+  p.cpu_math_features = OrUnknown(CpuMathFeatures());
   p.hostname = OrUnknown(Hostname());
   p.os = OrUnknown(Os());
   return p;

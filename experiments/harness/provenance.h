@@ -24,11 +24,16 @@ struct Provenance {
   std::string eigen_version;
   std::string yaml_cpp_version;
   std::string cpu_model;  // "model name" of /proc/cpuinfo, "unknown" where it has none
+  // Of the CPU features the C library picks its log, exp, pow, sin, ... code by, those the CPU has
+  // ("avx2 fma" on most x86-64 machines; "none"): machines that differ here may give different
+  // numbers (docs/determinism.md).
+  std::string cpu_math_features;
   std::string hostname;
   std::string os;  // uname: system, release and machine, e.g. "Linux 6.1.0-18-amd64 x86_64"
 
   // {"git_revision", "git_dirty", "build_type", "compiler", "libraries": {"mujoco", "ceres",
-  // "ompl", "octomap", "eigen", "yaml_cpp"}, "cpu_model", "hostname", "os"}, in that order.
+  // "ompl", "octomap", "eigen", "yaml_cpp"}, "cpu_model", "cpu_math_features", "hostname", "os"},
+  // in that order.
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("git_revision", &git_revision);
@@ -38,6 +43,7 @@ struct Provenance {
     Libraries libraries{this};
     a->Visit("libraries", &libraries);
     a->Visit("cpu_model", &cpu_model);
+    a->Visit("cpu_math_features", &cpu_math_features);
     a->Visit("hostname", &hostname);
     a->Visit("os", &os);
   }

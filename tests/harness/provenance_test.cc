@@ -70,6 +70,7 @@ TEST(ProvenanceTest, EveryFieldIsFilled) {
       {"eigen_version", &p.eigen_version},
       {"yaml_cpp_version", &p.yaml_cpp_version},
       {"cpu_model", &p.cpu_model},
+      {"cpu_math_features", &p.cpu_math_features},
       {"hostname", &p.hostname},
       {"os", &p.os}};
   for (const auto& [name, value] : fields) EXPECT_FALSE(value->empty()) << name << " is empty";
@@ -121,7 +122,7 @@ TEST(ProvenanceTest, JsonIsWellFormedAndHasTheKeys) {
     for (const char* key :
          {"\"git_revision\"", "\"git_dirty\"", "\"build_type\"", "\"compiler\"", "\"libraries\"",
           "\"mujoco\"", "\"ceres\"", "\"ompl\"", "\"octomap\"", "\"eigen\"", "\"yaml_cpp\"",
-          "\"cpu_model\"", "\"hostname\"", "\"os\""}) {
+          "\"cpu_model\"", "\"cpu_math_features\"", "\"hostname\"", "\"os\""}) {
       EXPECT_NE(json.find(key), std::string::npos) << key << " missing in\n" << json;
     }
     EXPECT_NE(json.find("\"" + p.git_revision + "\""), std::string::npos) << json;
