@@ -61,8 +61,8 @@ def is_part(column):
     return column.startswith("mapping_") and column != "mapping_ms"
 
 
-MAPPING_PARTS = ["mapping_outlier_filter_ms", "mapping_tsdf_ms", "mapping_occupancy_ms", "mapping_surface_ms",
-                 "mapping_completion_ms", "mapping_refit_ms"]
+MAPPING_PARTS = ["mapping_outlier_filter_ms", "mapping_tsdf_ms", "mapping_occupancy_ms",
+                 "mapping_surface_ms", "mapping_completion_ms", "mapping_refit_ms"]
 
 
 def print_stages(out_dir, rows):

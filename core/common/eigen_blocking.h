@@ -4,6 +4,17 @@
 
 namespace nbv {
 
+// Cache sizes in bytes, as Eigen's setCpuCacheSizes takes them.
+struct EigenCacheSizes {
+  std::ptrdiff_t l1 = 0;
+  std::ptrdiff_t l2 = 0;
+  std::ptrdiff_t l3 = 0;
+};
+
+// 32 KiB, 512 KiB and 32 MiB: the caches of the machine that made the committed runs before the
+// pin existed, so that their results still hold.
+inline constexpr EigenCacheSizes kPinnedEigenCaches{32 * 1024, 512 * 1024, 32 * 1024 * 1024};
+
 // Eigen splits its large matrix products into blocks sized from the CPU's caches, which it reads
 // with cpuid at the first such product, and the blocks decide the order in which each entry's
 // terms are summed. Left alone, results would depend on the machine: the same build fitted the
@@ -13,15 +24,6 @@ namespace nbv {
 // (RunCli) calls it before anything else; a program of its own that runs trials through the
 // library calls it first too. Calling it again is harmless. It sets Eigen's process-wide sizes
 // and is not thread-safe.
-struct EigenCacheSizes {
-  std::ptrdiff_t l1 = 0;
-  std::ptrdiff_t l2 = 0;
-  std::ptrdiff_t l3 = 0;
-};
-
-// 32 KiB, 512 KiB and 32 MiB: the caches of the machine the committed runs were made on.
-inline constexpr EigenCacheSizes kPinnedEigenCaches{32 * 1024, 512 * 1024, 32 * 1024 * 1024};
-
 void PinEigenBlocking();
 
 // The sizes Eigen plans its products with now.
