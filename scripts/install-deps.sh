@@ -18,6 +18,8 @@ packages=(
   # Trials on several cores or hosts through GNU parallel, or on a Slurm cluster (docs/runner.md;
   # the tests use GNU parallel, scripts/check-slurm.sh stands up a one-node cluster from these).
   parallel munge slurmctld slurmd slurm-client
+  # Copying a run into results/ without its PLY files and logs (the results folders' READMEs).
+  rsync
 )
 
 missing=()
