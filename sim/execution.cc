@@ -21,13 +21,6 @@ bool IsPlantLabel(int label) {
   return label == labels::kStem || label == labels::kLeaf || labels::IsFruit(label);
 }
 
-// Squared distance from p to the box (0 inside); BoxDistance is its square root.
-double SquaredBoxDistance(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d outside =
-      (box.min() - p).cwiseMax(p - box.max()).cwiseMax(Eigen::Vector3d::Zero());
-  return outside.squaredNorm();
-}
-
 }  // namespace
 
 struct TrajectoryExecutor::Impl {
@@ -72,11 +65,11 @@ struct TrajectoryExecutor::Impl {
       const double reach_squared = (radius + 1e-6) * (radius + 1e-6);
       double nearest_squared = std::numeric_limits<double>::infinity();
       for (const PlantGroup& plant : plants) {
-        const double plant_squared = SquaredBoxDistance(plant.box, center);
+        const double plant_squared = plant.box.squaredExteriorDistance(center);
         nearest_squared = std::min(nearest_squared, plant_squared);
         if (plant_squared > reach_squared) continue;
         for (const Chunk& chunk : plant.chunks) {
-          if (SquaredBoxDistance(chunk.box, center) > reach_squared) continue;
+          if (chunk.box.squaredExteriorDistance(center) > reach_squared) continue;
           for (int p : chunk.geoms) {
             if (Collidable(r, p) && scene.Touching(r, p, 0.0)) touched->push_back(p);
           }
