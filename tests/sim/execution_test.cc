@@ -208,6 +208,44 @@ TEST_F(ExecutionTest, LettingGoAndTouchingAgainCountsAgain) {
   EXPECT_EQ(twice.contact_events, 2 * once.contact_events);
 }
 
+// Every (moving robot geom, plant geom) pair MuJoCo can collide, tested with no culling at all.
+std::vector<int> TouchedByEveryPair(const World& world, const Eigen::VectorXd& q) {
+  internal::CollisionScene scene(world);
+  scene.SetJoints(q);
+  const mjModel* m = scene.model();
+  const std::vector<int>& labels = internal::GeomLabels(world);
+  std::vector<int> touched;
+  for (int p = 0; p < m->ngeom; ++p) {
+    const int label = labels[p];
+    if (label != labels::kStem && label != labels::kLeaf && !labels::IsFruit(label)) continue;
+    for (const internal::RobotGeom& rg : scene.robot_geoms()) {
+      if (!rg.moving) continue;
+      const int r = rg.geom;
+      const bool collidable = (m->geom_contype[r] & m->geom_conaffinity[p]) ||
+                              (m->geom_contype[p] & m->geom_conaffinity[r]);
+      if (collidable && scene.Touching(r, p, 0.0)) {
+        touched.push_back(p);
+        break;
+      }
+    }
+  }
+  return touched;  // in geom id order, each once
+}
+
+TEST_F(ExecutionTest, CullingKeepsEveryTouchingPair) {
+  // Along the sweep through scenario 1's canopy, the plant and chunk boxes may skip only pairs
+  // that do not touch: the executor's contacts are exactly those of all pairs.
+  const TrajectoryExecutor executor(*scenario1_);
+  int configurations_in_contact = 0;
+  for (double pan = -1.5; pan <= 1.5; pan += 0.02) {
+    const Eigen::VectorXd q = Arm(pan, 0.5, 0.5, 0, 0, 0);
+    const std::vector<int> expected = TouchedByEveryPair(*scenario1_, q);
+    configurations_in_contact += !expected.empty();
+    EXPECT_EQ(executor.TouchedPlantGeoms(q), expected) << "pan " << pan;
+  }
+  EXPECT_GT(configurations_in_contact, 10) << "precondition: the sweep reaches into the plants";
+}
+
 TEST_F(ExecutionTest, EmptyTrajectoryEvaluatesNothing) {
   const ExecutionResult r = ExecuteTrajectory(*scenario1_, motion::Trajectory());
   EXPECT_EQ(r.samples, 0);
