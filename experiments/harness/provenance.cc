@@ -53,34 +53,31 @@ std::string Compiler() {
 #endif
 }
 
-std::string CpuModel() {
+// The value of the first /proc/cpuinfo line whose key is `key`, "" when none.
+std::string CpuInfoField(const std::string& key) {
   std::ifstream in("/proc/cpuinfo");
   std::string line;
   while (std::getline(in, line)) {
     const size_t colon = line.find(':');
     if (colon == std::string::npos) continue;
-    if (Trim(line.substr(0, colon)) == "model name") return Trim(line.substr(colon + 1));
+    if (Trim(line.substr(0, colon)) == key) return Trim(line.substr(colon + 1));
   }
   return "";
 }
 
-// The CPU features of /proc/cpuinfo's first "flags" line that glibc's x86-64 libm dispatches on.
+// Of the CPU's flags, those glibc's x86-64 libm dispatches on ("none" without them; "" when
+// /proc/cpuinfo lists no flags).
 std::string CpuMathFeatures() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    const size_t colon = line.find(':');
-    if (colon == std::string::npos || Trim(line.substr(0, colon)) != "flags") continue;
-    std::istringstream flags(line.substr(colon + 1));
-    std::set<std::string> present;
-    for (std::string flag; flags >> flag;) present.insert(flag);
-    std::string out;
-    for (const char* feature : {"avx2", "fma", "fma4"}) {
-      if (present.count(feature) != 0) out += (out.empty() ? "" : " ") + std::string(feature);
-    }
-    return out.empty() ? "none" : out;
+  const std::string line = CpuInfoField("flags");
+  if (line.empty()) return "";
+  std::istringstream flags(line);
+  std::set<std::string> present;
+  for (std::string flag; flags >> flag;) present.insert(flag);
+  std::string out;
+  for (const char* feature : {"avx2", "fma", "fma4"}) {
+    if (present.count(feature) != 0) out += (out.empty() ? "" : " ") + std::string(feature);
   }
-  return "";
+  return out.empty() ? "none" : out;
 }
 
 std::string Hostname() {
@@ -177,7 +174,7 @@ Provenance GatherProvenance() {
   p.eigen_version = std::to_string(EIGEN_WORLD_VERSION) + "." +
                     std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION);
   p.yaml_cpp_version = OrUnknown(NBV_YAML_CPP_VERSION);
-  p.cpu_model = OrUnknown(CpuModel());
+  p.cpu_model = OrUnknown(CpuInfoField("model name"));
   p.cpu_math_features = OrUnknown(CpuMathFeatures());
   p.hostname = OrUnknown(Hostname());
   p.os = OrUnknown(Os());
