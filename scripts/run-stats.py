@@ -56,11 +56,7 @@ def main(args):
     return 0
 
 
-# Columns that are parts of another one (mapping_ms), not stages of the partition.
-def is_part(column):
-    return column.startswith("mapping_") and column != "mapping_ms"
-
-
+# Parts of mapping_ms, not stages of the partition.
 MAPPING_PARTS = ["mapping_outlier_filter_ms", "mapping_tsdf_ms", "mapping_occupancy_ms",
                  "mapping_surface_ms", "mapping_completion_ms", "mapping_refit_ms"]
 
@@ -82,7 +78,7 @@ def print_stages(out_dir, rows):
                                    {"views": [], "columns": 0.0, "wall": 0.0, "after": 0.0})
         cell["views"] += views
         stage_columns = [k for k in views[0]
-                         if k.endswith("_ms") and k != "failed_motion_ms" and not is_part(k)]
+                         if k.endswith("_ms") and k != "failed_motion_ms" and k not in MAPPING_PARTS]
         cell["columns"] += sum(float(v[k] or 0) for v in views for k in stage_columns) / 1000
         cell["after"] += summary["timing"].get("after_last_view_ms", 0.0) / 1000
         cell["wall"] += summary["wall_time_s"]
