@@ -1,5 +1,6 @@
 #include "sim/renderer.h"
 
+#include <GL/gl.h>
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -93,10 +94,18 @@ struct Renderer::Impl {
     scene.ngeom = kept;
   }
 
-  // Renders and reads back; rows come bottom-up from GL and are flipped here.
+  // Renders and reads back; rows come bottom-up from GL and are flipped here. Without want_rgb
+  // the pass writes no colour and has no lights: llvmpipe then shades less per vertex and per
+  // fragment, and the depth buffer, a function of the geometry alone, is the same bit for bit
+  // (RenderTest.DepthPassGivesTheColourPassDepth).
   void Draw(const Intrinsics& k, bool want_rgb, bool want_depth) {
     const mjrRect viewport = {0, 0, k.width, k.height};
+    if (!want_rgb) {
+      glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+      scene.nlight = 0;  // Prepare's mjv_updateScene puts the lights back for the next pass
+    }
     mjr_render(viewport, &scene, &context);
+    if (!want_rgb) glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     rgb_buffer.resize(static_cast<size_t>(k.width) * k.height * 3);
     depth_buffer.resize(static_cast<size_t>(k.width) * k.height);
     mjr_readPixels(want_rgb ? rgb_buffer.data() : nullptr,
