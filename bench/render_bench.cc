@@ -1,6 +1,7 @@
-// Rendering cost per frame: colour + depth in one pass plus the projector depth pass of the shadow
-// model (what the sensor needs per view), single-threaded llvmpipe, 640x480. Labels (evaluation
-// only) are measured separately.
+// Rendering cost per frame, single-threaded llvmpipe, 640x480: the sensor's capture as the
+// scenario configures it (the paper noise profile: colour + depth in one pass, then the noise),
+// the colour + depth pass with the projector depth pass of the shadow model (the stereo profile's
+// shadowing), and each pass alone. Labels (evaluation only) are measured separately.
 #include <benchmark/benchmark.h>
 
 #include <cmath>

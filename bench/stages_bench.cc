@@ -40,6 +40,7 @@
 #include "experiments/harness/reconstruction.h"
 #include "experiments/harness/trial_config.h"
 #include "experiments/harness/view_pipeline.h"
+#include "sim/renderer.h"
 #include "sim/rgbd_sensor.h"
 #include "sim/scenario.h"
 #include "sim/world.h"
@@ -69,6 +70,11 @@ struct Fixture {
   harness::TrialConfig config;  // the trial defaults
   std::unique_ptr<harness::ViewPipeline> pipeline;
   std::unique_ptr<nbv::sim::RgbdSensor> sensor;  // on the pipeline's renderer (one per process)
+  // The same scenario with the projector shadowing of the paper noise profile switched on (the
+  // profile leaves it off), with its own renderer and sensor.
+  std::unique_ptr<nbv::sim::World> shadowed_world;
+  std::unique_ptr<nbv::sim::Renderer> shadowed_renderer;
+  std::unique_ptr<nbv::sim::RgbdSensor> shadowed_sensor;
   std::unique_ptr<nbv::motion::SelfFilter> self_filter;
   std::vector<View> recorded;             // the views sensed into the pipeline, in order
   std::vector<planning::Viewpoint> past;  // the same as the planners see them
@@ -101,8 +107,15 @@ Fixture& Get() {
   static Fixture& f = *new Fixture;
   if (f.world) return f;
   nbv::PinEigenBlocking();  // the trial's own numbers, as nbvsc computes them
-  f.world = nbv::sim::World::Create(
-      nbv::sim::LoadScenario(std::string(NBV_SOURCE_DIR) + "/scenarios/scenario3.yaml"));
+  const nbv::sim::Scenario scenario =
+      nbv::sim::LoadScenario(std::string(NBV_SOURCE_DIR) + "/scenarios/scenario3.yaml");
+  f.world = nbv::sim::World::Create(scenario);
+  nbv::sim::Scenario shadowed = scenario;
+  shadowed.config.noise.paper.shadowing.enabled = true;
+  f.shadowed_world = nbv::sim::World::Create(shadowed);
+  f.shadowed_renderer = nbv::sim::Renderer::Create(*f.shadowed_world);
+  f.shadowed_sensor =
+      std::make_unique<nbv::sim::RgbdSensor>(*f.shadowed_world, *f.shadowed_renderer);
   f.pipeline = std::make_unique<harness::ViewPipeline>(*f.world, f.config.reconstruction,
                                                        f.config.self_filter);
   f.sensor = std::make_unique<nbv::sim::RgbdSensor>(*f.world, f.pipeline->renderer());
@@ -173,11 +186,11 @@ void SetStateCounters(benchmark::State& state, const Fixture& f) {
 }
 
 // One noisy RGB-D frame of the next view as the trial's sensor produces it: the robot posed at
-// the view's joints, colour and depth in one pass, the projector's depth pass of the shadow
-// model, and the scenario's noise (Gaussian, salt and pepper, projector shadow). What a trial's
-// render_ms measures. (render_bench.cc's BM_SensorFrame times the same capture from a
-// free-flying view with the robot left at home.)
-void BM_RenderWithShadowing(benchmark::State& state) {
+// the view's joints, colour and depth in one pass, and the scenario's noise (the paper profile:
+// sines, blur, Gaussian, salt and pepper; no projector shadow). What a trial's render_ms
+// measures. (render_bench.cc's BM_SensorFrame times the same capture from a free-flying view with
+// the robot left at home.)
+void BM_SensorCapture(benchmark::State& state) {
   Fixture& f = Get();
   nbv::Rng rng(1);
   for (auto _ : state) {
@@ -186,7 +199,20 @@ void BM_RenderWithShadowing(benchmark::State& state) {
   }
   SetStateCounters(state, f);
 }
-BENCHMARK(BM_RenderWithShadowing)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SensorCapture)->Unit(benchmark::kMillisecond);
+
+// The same capture with the projector shadowing on: the projector's depth pass, 5 cm beside the
+// camera, and the shadow test of every pixel against it come on top.
+void BM_SensorCaptureWithShadowing(benchmark::State& state) {
+  Fixture& f = Get();
+  nbv::Rng rng(1);
+  for (auto _ : state) {
+    f.shadowed_renderer->SetJoints(f.next.q);
+    benchmark::DoNotOptimize(f.shadowed_sensor->Capture(f.next.T_W_C, rng));
+  }
+  SetStateCounters(state, f);
+}
+BENCHMARK(BM_SensorCaptureWithShadowing)->Unit(benchmark::kMillisecond);
 
 // From the next view's frame to its world-frame cloud: fruit mask (HSV), back-projection of the
 // valid depth, self-filter at the view's joints. The part of a trial's mapping_ms before the maps.
