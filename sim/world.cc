@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iomanip>
 #include <memory>
+#include <optional>
 #include <sstream>
+#include <string_view>
 
 #include <Eigen/Eigenvalues>
 
@@ -37,6 +40,75 @@ void MujocoWarning(const char* message) { std::fprintf(stderr, "MuJoCo warning: 
 struct ModelDeleter {
   void operator()(mjModel* m) const { mj_deleteModel(m); }
 };
+
+// MuJoCo's virtual file system (megabytes of name slots: on the heap), deleted with its files.
+class VirtualFiles {
+ public:
+  VirtualFiles() : vfs_(std::make_unique<mjVFS>()) { mj_defaultVFS(vfs_.get()); }
+  ~VirtualFiles() { mj_deleteVFS(vfs_.get()); }
+  VirtualFiles(const VirtualFiles&) = delete;
+  VirtualFiles& operator=(const VirtualFiles&) = delete;
+  // false when the file system is full.
+  bool Add(const std::string& name, const char* bytes, size_t size) {
+    if (mj_makeEmptyFileVFS(vfs_.get(), name.c_str(), static_cast<int>(size)) != 0) return false;
+    std::memcpy(vfs_->filedata[mj_findFileVFS(vfs_.get(), name.c_str())], bytes, size);
+    return true;
+  }
+  const mjVFS* get() const { return vfs_.get(); }
+
+ private:
+  std::unique_ptr<mjVFS> vfs_;
+};
+
+// A stored model: this header, the length of the MJB bytes and their hash, then the bytes.
+constexpr char kStoredModelMagic[] = "nbvsc compiled model 1\n";
+constexpr size_t kStoredModelHeader = sizeof(kStoredModelMagic) - 1 + 2 * sizeof(std::uint64_t);
+
+std::string_view BytesOf(const std::uint64_t& word) {
+  return {reinterpret_cast<const char*>(&word), sizeof(word)};
+}
+
+// What decides the compiled model: MuJoCo's version and each file's name and bytes, in order.
+std::string CompiledModelKey(const std::vector<std::pair<std::string, std::vector<char>>>& files) {
+  std::uint64_t h = StableHash(std::string("mujoco ") + mj_versionString());
+  for (const auto& [name, bytes] : files) {
+    const std::uint64_t name_size = name.size(), size = bytes.size();
+    h = StableHashAppend(h, BytesOf(name_size));
+    h = StableHashAppend(h, name);
+    h = StableHashAppend(h, BytesOf(size));
+    h = StableHashAppend(h, std::string_view(bytes.data(), bytes.size()));
+  }
+  return HashHex(h);
+}
+
+std::string StoredModel(const mjModel& model) {
+  const std::uint64_t size = static_cast<std::uint64_t>(mj_sizeModel(&model));
+  std::string mjb(size, '\0');
+  mj_saveModel(&model, nullptr, mjb.data(), static_cast<int>(size));
+  const std::uint64_t hash = StableHash(mjb);
+  std::string stored(kStoredModelMagic, sizeof(kStoredModelMagic) - 1);
+  stored.append(BytesOf(size));
+  stored.append(BytesOf(hash));
+  stored.append(mjb);
+  return stored;
+}
+
+// The model of a StoredModel's bytes; nullptr when they are not one whole (MuJoCo's loader is
+// only handed bytes that StoredModel wrote).
+mjModel* LoadStoredModel(const std::string& stored) {
+  const size_t magic = sizeof(kStoredModelMagic) - 1;
+  if (stored.size() < kStoredModelHeader || stored.compare(0, magic, kStoredModelMagic) != 0) {
+    return nullptr;
+  }
+  std::uint64_t size = 0, hash = 0;
+  std::memcpy(&size, stored.data() + magic, sizeof(size));
+  std::memcpy(&hash, stored.data() + magic + sizeof(size), sizeof(hash));
+  const std::string_view mjb = std::string_view(stored).substr(kStoredModelHeader);
+  if (mjb.size() != size || StableHash(mjb) != hash) return nullptr;
+  VirtualFiles vfs;
+  if (!vfs.Add("model.mjb", mjb.data(), mjb.size())) return nullptr;
+  return mj_loadModel("model.mjb", vfs.get());
+}
 
 std::string Vec(const Eigen::Vector3d& v) {
   std::ostringstream out;
@@ -124,6 +196,7 @@ struct World::Impl {
   std::unique_ptr<mjModel, ModelDeleter> model;
   std::vector<int> geom_labels;
   int camera_link = -1;
+  bool model_from_store = false;
 };
 
 namespace {
@@ -328,7 +401,7 @@ class MjcfBuilder {
 World::World(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 World::~World() = default;
 
-std::unique_ptr<World> World::Create(const Scenario& scenario) {
+std::unique_ptr<World> World::Create(const Scenario& scenario, CompiledModelStore* store) {
   mju_user_error = MujocoError;
   mju_user_warning = MujocoWarning;
 
@@ -363,22 +436,30 @@ std::unique_ptr<World> World::Create(const Scenario& scenario) {
   std::vector<int> labels_in_order;
   impl->mjcf = MjcfBuilder(*impl).Build(&files, &labels_in_order);
 
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
   files.emplace_back("scenario.xml", std::vector<char>(impl->mjcf.begin(), impl->mjcf.end()));
-  for (const auto& [name, bytes] : files) {
-    if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(bytes.size())) != 0) {
-      mj_deleteVFS(vfs.get());
-      throw InputError(Where(scenario.path) + "too many meshes for MuJoCo's file system");
+  const std::string key = store != nullptr ? CompiledModelKey(files) : std::string();
+  if (store != nullptr) {
+    if (const std::optional<std::string> stored = store->Load(key)) {
+      impl->model.reset(LoadStoredModel(*stored));
+      impl->model_from_store = impl->model != nullptr;
     }
-    const int slot = mj_findFileVFS(vfs.get(), name.c_str());
-    std::memcpy(vfs->filedata[slot], bytes.data(), bytes.size());
   }
-  char error[1024] = "";
-  mjModel* model = mj_loadXML("scenario.xml", vfs.get(), error, sizeof(error));
-  mj_deleteVFS(vfs.get());
-  if (!model) throw InputError(Where(scenario.path) + "MuJoCo rejected the world model: " + error);
-  impl->model.reset(model);
+  if (!impl->model) {
+    VirtualFiles vfs;
+    for (const auto& [name, bytes] : files) {
+      if (!vfs.Add(name, bytes.data(), bytes.size())) {
+        throw InputError(Where(scenario.path) + "too many meshes for MuJoCo's file system");
+      }
+    }
+    char error[1024] = "";
+    mjModel* model = mj_loadXML("scenario.xml", vfs.get(), error, sizeof(error));
+    if (!model) {
+      throw InputError(Where(scenario.path) + "MuJoCo rejected the world model: " + error);
+    }
+    impl->model.reset(model);
+    if (store != nullptr) store->Save(key, StoredModel(*model));
+  }
+  const mjModel* model = impl->model.get();
   if (static_cast<int>(labels_in_order.size()) != model->ngeom) {
     throw InputError(Where(scenario.path) + "internal: geom count mismatch in the MuJoCo model");
   }
@@ -395,6 +476,7 @@ const motion::RobotModel& World::robot() const { return impl_->robot; }
 const std::vector<Plant>& World::plants() const { return impl_->plants; }
 const std::vector<const Fruit*>& World::fruits() const { return impl_->fruits; }
 const std::string& World::mjcf() const { return impl_->mjcf; }
+bool World::model_from_store() const { return impl_->model_from_store; }
 
 Eigen::VectorXd World::HomeJoints() const {
   const auto& home = impl_->scenario.config.arm.home_joints;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,14 +15,32 @@
 
 namespace nbv::sim {
 
+// Where World::Create keeps MuJoCo's compiled world model between processes. Compiling the
+// generated MJCF (mj_loadXML: the meshes' normals, inertias and convex hulls) is most of a
+// world's creation time, and the same for every trial of a scenario; the model in MuJoCo's binary
+// format (mj_saveModel) loads back as the same model, field for field.
+class CompiledModelStore {
+ public:
+  virtual ~CompiledModelStore() = default;
+  // The bytes last saved under `key`, or nullopt.
+  virtual std::optional<std::string> Load(const std::string& key) = 0;
+  // Keeps `bytes` under `key`. A store that cannot keep them must not throw: the world is
+  // complete without it.
+  virtual void Save(const std::string& key, const std::string& bytes) = 0;
+};
+
 // The simulated world of a scenario: the robot, the generated plants with their ground truth, and
 // the MuJoCo model assembled from both. Immutable after Create (MuJoCo's mjModel); whatever
 // changes during a trial (joints, rendering buffers) lives outside it.
 class World {
  public:
   // Builds the plants (deterministic from the scenario's plant_seed), the MJCF and the MuJoCo
-  // model. Throws nbv::InputError on a bad scenario or model.
-  static std::unique_ptr<World> Create(const Scenario& scenario);
+  // model. Throws nbv::InputError on a bad scenario or model. With a store, the compiled model is
+  // looked up there under a key that hashes MuJoCo's version and every byte the compiler reads
+  // (the MJCF and its mesh files); a model found there that does not read back whole (its length
+  // and checksum, recorded with it) is compiled again, and a compiled model is saved there.
+  static std::unique_ptr<World> Create(const Scenario& scenario,
+                                       CompiledModelStore* store = nullptr);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
@@ -41,6 +60,8 @@ class World {
 
   // The generated MuJoCo model text (MJCF), for inspection.
   const std::string& mjcf() const;
+  // The MuJoCo model came from Create's store, not from compiling the MJCF.
+  bool model_from_store() const;
 
   struct Impl;
   const Impl& impl() const { return *impl_; }

@@ -32,7 +32,7 @@ nbv_add_test(sim_test
 nbv_add_test(harness_test SOURCES harness/cli_test.cc harness/reconstruction_test.cc harness/provenance_test.cc
   harness/trial_test.cc harness/experiment_test.cc harness/records_test.cc harness/runner_test.cc
   harness/arm_motion_test.cc harness/defaults_doc_test.cc harness/determinism_test.cc
-  harness/report_test.cc harness/evaluation_test.cc
+  harness/report_test.cc harness/evaluation_test.cc harness/cache_dir_test.cc
   DEPS nbv_harness nlohmann_json::nlohmann_json)
 # The runner tests run the nbvsc binary as a user does.
 add_dependencies(harness_test nbvsc)

@@ -1,7 +1,7 @@
 # Outputs (PNG, PLY, CSV, JSON records), the view pipeline, evaluation, trials, experiments and the
 # runner, and the CLI (commands/, one file per command). The only code that sees every module.
 nbv_add_library(nbv_harness
-  SOURCES atomic_file.cc image_io.cc ply_io.cc views.cc evaluation.cc reconstruction.cc arm_motion.cc
+  SOURCES atomic_file.cc cache_dir.cc image_io.cc ply_io.cc views.cc evaluation.cc reconstruction.cc arm_motion.cc
     provenance.cc view_pipeline.cc trial.cc experiment.cc runner.cc report.cc sweep.cc
     commands/cli.cc commands/cli_options.cc commands/render.cc commands/scenario.cc
     commands/reconstruct.cc commands/move.cc commands/trial.cc commands/run.cc

@@ -10,7 +10,7 @@
 #include "core/config/json_archive.h"
 #include "core/metrics/chamfer.h"
 #include "core/metrics/matching.h"
-#include "experiments/harness/atomic_file.h"
+#include "experiments/harness/cache_dir.h"
 #include "experiments/harness/provenance.h"
 #include "experiments/harness/records.h"
 
@@ -96,19 +96,9 @@ std::optional<std::vector<CachedFit>> ReadTruthCache(const std::string& path,
 // Writes the records atomically; an error message, or "" on success.
 std::string WriteTruthCache(const std::string& cache_dir, const std::string& path,
                             const std::vector<CachedFit>& records) {
-  try {
-    std::error_code error;
-    fs::create_directories(cache_dir, error);
-    if (error) return cache_dir + ": cannot create the folder: " + error.message();
-    const fs::path ignore = fs::path(cache_dir) / ".gitignore";
-    if (!fs::exists(ignore)) WriteTextFile(ignore.string(), "# nbvsc's cache of derived data\n*\n");
-    std::string bytes(kTruthCacheMagic, sizeof(kTruthCacheMagic) - 1);
-    bytes.append(BytesOf(records.data(), records.size()));
-    WriteTextFile(path, bytes);
-    return "";
-  } catch (const std::exception& e) {
-    return e.what();
-  }
+  std::string bytes(kTruthCacheMagic, sizeof(kTruthCacheMagic) - 1);
+  bytes.append(BytesOf(records.data(), records.size()));
+  return WriteCacheFile(cache_dir, path, bytes);
 }
 
 FruitTruth TruthOf(const sim::Fruit& fruit) {

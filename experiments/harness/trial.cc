@@ -18,6 +18,7 @@
 #include "core/metrics/statistics.h"
 #include "core/planning/planners.h"
 #include "experiments/harness/atomic_file.h"
+#include "experiments/harness/cache_dir.h"
 #include "experiments/harness/evaluation.h"
 #include "experiments/harness/format.h"
 #include "experiments/harness/ply_io.h"
@@ -153,9 +154,14 @@ TrialResult RunTrial(const sim::Scenario& scenario, const TrialConfig& config,
   std::unique_ptr<sim::World> world;
   std::unique_ptr<ViewPipeline> pipeline;
   try {
-    world = sim::World::Create(scenario);
+    CompiledModelCache model_cache(options.cache_dir);
+    world = sim::World::Create(scenario, options.cache_dir.empty() ? nullptr : &model_cache);
+    if (!model_cache.warning().empty()) {
+      std::cerr << "warning: the compiled world model was not cached: " << model_cache.warning()
+                << "\n";
+    }
     pipeline = std::make_unique<ViewPipeline>(*world, config.reconstruction, config.self_filter,
-                                              options.truth_cache_dir);
+                                              options.cache_dir);
     if (!pipeline->truth_cache().warning.empty()) {
       std::cerr << "warning: the ground truth's fits were not cached: "
                 << pipeline->truth_cache().warning << "\n";

@@ -57,9 +57,10 @@ struct TrialOptions {
   std::string scenario_path;
   std::string trial_id;
   std::string config_hash;
-  // Where the ground truth's fits are cached across trials (MakeFruitTruth); empty for none.
-  // `nbvsc run-trial` uses DIR/cache of its experiment folder.
-  std::string truth_cache_dir;
+  // Where the trials of an experiment keep what they share (cache_dir.h): the ground truth's fits
+  // (MakeFruitTruth) and the compiled MuJoCo model (World::Create); empty for none. `nbvsc
+  // run-trial` uses DIR/cache of its experiment folder.
+  std::string cache_dir;
   TrialFault fault;
 };
 

@@ -2,13 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <mujoco/mujoco.h>
+
 #include <algorithm>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/common/error.h"
+#include "sim/mujoco_internal.h"
 #include "sim/world.h"
 #include "test_world.h"
 
@@ -121,6 +126,75 @@ TEST(ScenarioTest, SamePlantSeedGivesIdenticalWorld) {
   Scenario other = scenario;
   other.config.plant_seed += 1;
   EXPECT_NE(World::Create(other)->mjcf(), a->mjcf()) << "another seed must give other plants";
+}
+
+// A CompiledModelStore in memory that counts what it is asked.
+class MemoryStore : public CompiledModelStore {
+ public:
+  std::optional<std::string> Load(const std::string& key) override {
+    ++loads;
+    const auto it = bytes.find(key);
+    if (it == bytes.end()) return std::nullopt;
+    return it->second;
+  }
+  void Save(const std::string& key, const std::string& b) override {
+    ++saves;
+    bytes[key] = b;
+  }
+  std::map<std::string, std::string> bytes;
+  int loads = 0, saves = 0;
+};
+
+// The model in MuJoCo's binary format: equal bytes, equal models.
+std::string MjbOf(const World& world) {
+  const mjModel* model = internal::Model(world);
+  std::string mjb(static_cast<size_t>(mj_sizeModel(model)), '\0');
+  mj_saveModel(model, nullptr, mjb.data(), static_cast<int>(mjb.size()));
+  return mjb;
+}
+
+TEST(CompiledModelStoreTest, AStoredModelIsTheCompiledModelFieldForField) {
+  const Scenario scenario = LoadScenario(RepoPath("scenarios/scenario1.yaml"));
+  MemoryStore store;
+  const auto compiled = World::Create(scenario, &store);
+  EXPECT_FALSE(compiled->model_from_store()) << "an empty store cannot hold the model";
+  ASSERT_EQ(store.saves, 1) << "the compiled model was not saved";
+  const auto stored = World::Create(scenario, &store);
+  EXPECT_TRUE(stored->model_from_store()) << "the second world compiled its model again";
+  EXPECT_EQ(store.saves, 1) << "a model read from the store was saved again";
+  EXPECT_TRUE(MjbOf(*stored) == MjbOf(*compiled)) << "the stored model differs from the compiled";
+  EXPECT_TRUE(MjbOf(*World::Create(scenario)) == MjbOf(*compiled));
+}
+
+TEST(CompiledModelStoreTest, AnotherWorldHasAKeyOfItsOwn) {
+  Scenario scenario = LoadScenario(RepoPath("scenarios/scenario1.yaml"));
+  MemoryStore store;
+  World::Create(scenario, &store);
+  scenario.config.plant_seed += 1;
+  const auto other = World::Create(scenario, &store);
+  EXPECT_FALSE(other->model_from_store()) << "other plants were given the first world's model";
+  EXPECT_EQ(store.bytes.size(), 2u);
+}
+
+TEST(CompiledModelStoreTest, StoredBytesThatDoNotReadBackWholeAreCompiledAgain) {
+  const Scenario scenario = LoadScenario(RepoPath("scenarios/scenario1.yaml"));
+  MemoryStore store;
+  const std::string expected = MjbOf(*World::Create(scenario, &store));
+  ASSERT_EQ(store.bytes.size(), 1u);
+  const std::string key = store.bytes.begin()->first;
+  const std::string good = store.bytes.begin()->second;
+  std::string flipped = good;
+  flipped[flipped.size() / 2] ^= 1;
+  for (const std::string& bad :
+       {std::string("not a model"), good.substr(0, good.size() - 1), good + "x", flipped}) {
+    store.bytes[key] = bad;
+    const int saves = store.saves;
+    const auto world = World::Create(scenario, &store);
+    EXPECT_FALSE(world->model_from_store()) << "a damaged " << bad.size() << "-byte model was used";
+    EXPECT_TRUE(MjbOf(*world) == expected);
+    EXPECT_EQ(store.saves, saves + 1) << "the damaged model was not replaced";
+    EXPECT_EQ(store.bytes[key], good);
+  }
 }
 
 // The message of the InputError that loading `yaml` throws, with the scenario folder as "TMP".

@@ -157,7 +157,7 @@ int RunTrialOfManifest(const std::vector<std::string>& args, std::ostream& out, 
   trial_options.out_dir = TrialDir(out_dir, spec.id);
   trial_options.scenario_path = spec.scenario_path;
   trial_options.trial_id = spec.id;
-  trial_options.truth_cache_dir = (std::filesystem::path(out_dir) / "cache").string();
+  trial_options.cache_dir = (std::filesystem::path(out_dir) / "cache").string();
   return RunAndReport(resolved, trial_options, out, err);
 }
 
