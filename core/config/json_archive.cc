@@ -299,19 +299,20 @@ void JsonReader::EndItem() { EndMap(); }
 void JsonReader::EndList() { impl_->stack.pop_back(); }
 
 std::string ReadTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(Where(path) + "cannot open file");
-  // One read into a string of the file's size (a cache file can be megabytes); a stream without
-  // a size (a pipe) is read through.
-  const std::streamoff size = in.tellg();
-  if (size >= 0 && in.seekg(0)) {
-    std::string text(static_cast<size_t>(size), '\0');
-    if (in.read(text.data(), size) && in.peek() == std::char_traits<char>::eof()) return text;
-    in.clear();
-    in.seekg(0);
-  } else {
-    in.clear();
+  // One read into a string of the file's size (a cache file can be megabytes). A stream that
+  // cannot seek (a pipe), or a file that changed size meanwhile, is read through from its start.
+  if (in.seekg(0, std::ios::end)) {
+    const std::streamoff size = in.tellg();
+    if (size >= 0 && in.seekg(0, std::ios::beg)) {
+      std::string text(static_cast<size_t>(size), '\0');
+      if (in.read(text.data(), size) && in.peek() == std::char_traits<char>::eof()) return text;
+    }
   }
+  in.clear();
+  in.seekg(0, std::ios::beg);
+  in.clear();
   std::stringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();

@@ -2,10 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/common/error.h"
@@ -129,6 +137,62 @@ TEST(JsonArchiveTest, AbsentKeysKeepDefaults) {
   const Record r = FromJson<Record>("{}", "empty.json");
   EXPECT_EQ(r.zeta, 0.1);
   EXPECT_EQ(r.items.size(), 2u);
+}
+
+}  // namespace
+}  // namespace nbv::config
+
+namespace nbv::config {
+namespace {
+
+// A new, empty folder of its own under the system's temporary directory.
+std::string TempDir() {
+  std::string pattern =
+      (std::filesystem::temp_directory_path() / "nbvsc_read_text_XXXXXX").string();
+  return mkdtemp(pattern.data()) != nullptr ? pattern : "";
+}
+
+TEST(ReadTextFileTest, ReturnsEveryByteOfAFile) {
+  const std::string dir = TempDir();
+  ASSERT_FALSE(dir.empty());
+  std::string bytes;
+  for (int i = 0; i < 3 * 65536 + 7; ++i) bytes.push_back(static_cast<char>(i * 131 % 256));
+  for (const std::string& text : {std::string(), std::string("a\0b\n", 4), bytes}) {
+    std::ofstream(dir + "/file", std::ios::binary | std::ios::trunc) << text;
+    EXPECT_TRUE(ReadTextFile(dir + "/file") == text) << "a file of " << text.size() << " bytes";
+  }
+}
+
+TEST(ReadTextFileTest, ReadsAStreamWithoutASizeThrough) {
+  const std::string dir = TempDir();
+  ASSERT_FALSE(dir.empty());
+  const std::string fifo = dir + "/fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  // Less than a pipe's buffer, so the writer never waits for the reader once both have opened;
+  // a reader that gives up early then fails the test instead of killing it (SIGPIPE ignored).
+  const std::string text(20000, 'x');
+  signal(SIGPIPE, SIG_IGN);
+  std::thread writer([&] { std::ofstream(fifo, std::ios::binary) << text; });
+  std::string read, error;
+  try {
+    read = ReadTextFile(fifo);
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  writer.join();
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(read.size(), text.size());
+  EXPECT_TRUE(read == text);
+}
+
+TEST(ReadTextFileTest, AMissingFileIsAnErrorNamingIt) {
+  try {
+    ReadTextFile("/nonexistent/nbvsc/file.yaml");
+    FAIL() << "no error for a missing file";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/nbvsc/file.yaml"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
