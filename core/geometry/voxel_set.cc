@@ -51,7 +51,16 @@ VoxelSet VoxelSet::FromCells(double resolution_m, const std::vector<Eigen::Vecto
     dims[i] = static_cast<int>(extent);
   }
   VoxelSet set(resolution_m, lo, dims);
-  for (const Eigen::Vector3i& c : cells) set.Insert(c);
+  // Insert's work without its checks: every cell lies in the extent, and the members' bounds are
+  // the extent itself.
+  for (const Eigen::Vector3i& c : cells) {
+    const Eigen::Vector3i local = c - lo;
+    std::uint64_t& word = set.words_[set.WordIndex(local)];
+    const std::uint64_t bit = std::uint64_t{1} << (local.x() & 63);
+    set.count_ += (word & bit) == 0 ? 1 : 0;
+    word |= bit;
+  }
+  set.cell_bounds_ = CellBox(lo, hi);
   return set;
 }
 

@@ -652,6 +652,7 @@ std::vector<CellKey> OccupancyMap::CellKeys(CellState state,
     hi[axis] = static_cast<octomap::key_type>(last);
   }
   if (state == CellState::kOccupied) {
+    keys.reserve(impl_->occupied_codes.size());
     for (const std::uint64_t code : impl_->occupied_codes) {
       const CellKey k = CellKeyOfCode(code);
       if (k.x >= lo[0] && k.x <= hi[0] && k.y >= lo[1] && k.y <= hi[1] && k.z >= lo[2] &&

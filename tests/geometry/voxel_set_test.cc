@@ -204,6 +204,8 @@ TEST(VoxelSetTest, FromCellsHoldsExactlyTheCellsInTheirBoundingExtent) {
   EXPECT_EQ(set.count(), 3u);
   EXPECT_EQ(set.min_cell(), Eigen::Vector3i(-70, -7, 99));
   EXPECT_EQ(set.dims(), Eigen::Vector3i(201, 11, 3));
+  EXPECT_EQ(set.cell_bounds().min(), Eigen::Vector3i(-70, -7, 99));
+  EXPECT_EQ(set.cell_bounds().max(), Eigen::Vector3i(130, 3, 101));
   for (const Eigen::Vector3i& c : cells) EXPECT_TRUE(set.Contains(c)) << c.transpose();
   EXPECT_FALSE(set.Contains(Eigen::Vector3i(5, -7, 101)));
   EXPECT_TRUE(VoxelSet::FromCells(0.01, {}).empty());
