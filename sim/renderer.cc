@@ -97,7 +97,7 @@ struct Renderer::Impl {
   // Renders and reads back; rows come bottom-up from GL and are flipped here. Without want_rgb
   // the pass writes no colour and has no lights: llvmpipe then shades less per vertex and per
   // fragment, and the depth buffer, a function of the geometry alone, is the same bit for bit
-  // (RenderTest.DepthPassGivesTheColourPassDepth).
+  // (DepthPassTest.GivesTheColourPassDepth).
   void Draw(const Intrinsics& k, bool want_rgb, bool want_depth) {
     const mjrRect viewport = {0, 0, k.width, k.height};
     if (!want_rgb) {

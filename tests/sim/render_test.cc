@@ -134,44 +134,52 @@ TEST(RenderTest, RobotRenderedAtPosedJointsIsRemovedByTheSelfFilterThere) {
   EXPECT_GT(left_at_home, robot.size() / 2) << "the arm at q is not where it is at home";
 }
 
+// Scenario 1 with its plants, one renderer, and two views of it: from home, and from the side.
+class DepthPassTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    world_ = World::Create(LoadScenario(RepoPath("scenarios/scenario1.yaml"))).release();
+    renderer_ = Renderer::Create(*world_).release();
+  }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    delete world_;
+  }
+  const Intrinsics k_ = world_->CameraIntrinsics();
+  const Pose home_ = world_->CameraPose(world_->HomeJoints());
+  const Pose oblique_ = LookAt(Eigen::Vector3d(1.6, 1.4, 1.5), Eigen::Vector3d(0.0, 0.0, 0.8));
+  static World* world_;
+  static Renderer* renderer_;
+};
+World* DepthPassTest::world_ = nullptr;
+Renderer* DepthPassTest::renderer_ = nullptr;
+
 // The depth-only pass (the projector's) renders without colour writes and lights; its depth must
 // be the colour pass's, bit for bit, on plants, fruits, floor and arm.
-TEST(RenderTest, DepthPassGivesTheColourPassDepth) {
-  const Scenario scenario = LoadScenario(RepoPath("scenarios/scenario1.yaml"));
-  const auto world = World::Create(scenario);
-  auto renderer = Renderer::Create(*world);
-  const Intrinsics k = world->CameraIntrinsics();
-  const Pose home = world->CameraPose(world->HomeJoints());
-  const Pose oblique = LookAt(Eigen::Vector3d(1.6, 1.4, 1.5), Eigen::Vector3d(0.0, 0.0, 0.8));
-  for (const Pose& T_W_C : {home, oblique}) {
-    const DepthImage colour_pass = renderer->Render(T_W_C, k).depth;
-    const DepthImage depth_pass = renderer->RenderDepth(T_W_C, k);
+TEST_F(DepthPassTest, GivesTheColourPassDepth) {
+  for (const Pose& T_W_C : {home_, oblique_}) {
+    const DepthImage colour_pass = renderer_->Render(T_W_C, k_).depth;
+    const DepthImage depth_pass = renderer_->RenderDepth(T_W_C, k_);
     long differ = 0, seen = 0;
-    for (int v = 0; v < k.height; ++v) {
-      for (int u = 0; u < k.width; ++u) {
+    for (int v = 0; v < k_.height; ++v) {
+      for (int u = 0; u < k_.width; ++u) {
         seen += colour_pass.at(u, v) > 0.0f;
         differ += colour_pass.at(u, v) != depth_pass.at(u, v);
       }
     }
-    EXPECT_GT(seen, k.width * k.height / 4) << "test geometry: the view must show the scene";
+    EXPECT_GT(seen, k_.width * k_.height / 4) << "test geometry: the view must show the scene";
     EXPECT_EQ(differ, 0) << differ << " pixels' depth differs between the two passes";
   }
 }
 
 // The depth-only pass switches colour writes and lights off for itself only: the next colour pass
 // draws as if it had not run.
-TEST(RenderTest, ColourPassAfterADepthPassIsUnchanged) {
-  const Scenario scenario = LoadScenario(RepoPath("scenarios/scenario1.yaml"));
-  const auto world = World::Create(scenario);
-  auto renderer = Renderer::Create(*world);
-  const Intrinsics k = world->CameraIntrinsics();
-  const Pose a = world->CameraPose(world->HomeJoints());
-  const Pose b = LookAt(Eigen::Vector3d(1.6, 1.4, 1.5), Eigen::Vector3d(0.0, 0.0, 0.8));
-  const RgbImage b_alone = renderer->Render(b, k).rgb;
-  const RgbImage a_before = renderer->Render(a, k).rgb;
-  ASSERT_FALSE(a_before == b_alone) << "test geometry: the two views must differ";
-  renderer->RenderDepth(b, k);
-  EXPECT_TRUE(renderer->Render(b, k).rgb == b_alone)
+TEST_F(DepthPassTest, LeavesTheNextColourPassUnchanged) {
+  const RgbImage oblique_alone = renderer_->Render(oblique_, k_).rgb;
+  const RgbImage home_before = renderer_->Render(home_, k_).rgb;
+  ASSERT_FALSE(home_before == oblique_alone) << "test geometry: the two views must differ";
+  renderer_->RenderDepth(oblique_, k_);
+  EXPECT_TRUE(renderer_->Render(oblique_, k_).rgb == oblique_alone)
       << "a colour pass after a depth-only pass must draw colour, lit as before";
 }
 
