@@ -51,15 +51,9 @@ VoxelSet VoxelSet::FromCells(double resolution_m, const std::vector<Eigen::Vecto
     dims[i] = static_cast<int>(extent);
   }
   VoxelSet set(resolution_m, lo, dims);
-  // Insert's work without its checks: every cell lies in the extent, and the members' bounds are
-  // the extent itself.
-  for (const Eigen::Vector3i& c : cells) {
-    const Eigen::Vector3i local = c - lo;
-    std::uint64_t& word = set.words_[set.WordIndex(local)];
-    const std::uint64_t bit = std::uint64_t{1} << (local.x() & 63);
-    set.count_ += (word & bit) == 0 ? 1 : 0;
-    word |= bit;
-  }
+  // Without Insert's checks and bounds updates: every cell lies in the extent, and the members'
+  // bounds are the extent itself.
+  for (const Eigen::Vector3i& c : cells) set.SetBit(c - lo);
   set.cell_bounds_ = CellBox(lo, hi);
   return set;
 }
@@ -94,13 +88,7 @@ bool VoxelSet::Contains(const Eigen::Vector3d& p) const {
 
 void VoxelSet::Insert(const Eigen::Vector3i& cell) {
   NBV_CHECK_MSG(InExtent(cell), "VoxelSet::Insert: cell outside the extent");
-  const Eigen::Vector3i local = cell - min_cell_;
-  std::uint64_t& word = words_[WordIndex(local)];
-  const std::uint64_t bit = std::uint64_t{1} << (local.x() & 63);
-  if ((word & bit) != 0) return;
-  word |= bit;
-  ++count_;
-  cell_bounds_.extend(cell);
+  if (SetBit(cell - min_cell_)) cell_bounds_.extend(cell);
 }
 
 void VoxelSet::Erase(const Eigen::Vector3i& cell) {

@@ -96,6 +96,17 @@ class VoxelSet {
   template <typename Visit>
   void ForEachMemberWord(Visit&& visit) const;
 
+  // Sets the bit of the cell at `local` (relative to min_cell, inside the extent); whether it was
+  // clear. Counts the new member; the bounds are the caller's.
+  bool SetBit(const Eigen::Vector3i& local) {
+    std::uint64_t& word = words_[WordIndex(local)];
+    const std::uint64_t bit = std::uint64_t{1} << (local.x() & 63);
+    if ((word & bit) != 0) return false;
+    word |= bit;
+    ++count_;
+    return true;
+  }
+
   size_t WordIndex(const Eigen::Vector3i& local) const {
     return (static_cast<size_t>(local.z()) * static_cast<size_t>(dims_.y()) +
             static_cast<size_t>(local.y())) *
