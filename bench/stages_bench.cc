@@ -70,11 +70,6 @@ struct Fixture {
   harness::TrialConfig config;  // the trial defaults
   std::unique_ptr<harness::ViewPipeline> pipeline;
   std::unique_ptr<nbv::sim::RgbdSensor> sensor;  // on the pipeline's renderer (one per process)
-  // The same scenario with the projector shadowing of the paper noise profile switched on (the
-  // profile leaves it off), with its own renderer and sensor.
-  std::unique_ptr<nbv::sim::World> shadowed_world;
-  std::unique_ptr<nbv::sim::Renderer> shadowed_renderer;
-  std::unique_ptr<nbv::sim::RgbdSensor> shadowed_sensor;
   std::unique_ptr<nbv::motion::SelfFilter> self_filter;
   std::vector<View> recorded;             // the views sensed into the pipeline, in order
   std::vector<planning::Viewpoint> past;  // the same as the planners see them
@@ -107,15 +102,8 @@ Fixture& Get() {
   static Fixture& f = *new Fixture;
   if (f.world) return f;
   nbv::PinEigenBlocking();  // the trial's own numbers, as nbvsc computes them
-  const nbv::sim::Scenario scenario =
-      nbv::sim::LoadScenario(std::string(NBV_SOURCE_DIR) + "/scenarios/scenario3.yaml");
-  f.world = nbv::sim::World::Create(scenario);
-  nbv::sim::Scenario shadowed = scenario;
-  shadowed.config.noise.paper.shadowing.enabled = true;
-  f.shadowed_world = nbv::sim::World::Create(shadowed);
-  f.shadowed_renderer = nbv::sim::Renderer::Create(*f.shadowed_world);
-  f.shadowed_sensor =
-      std::make_unique<nbv::sim::RgbdSensor>(*f.shadowed_world, *f.shadowed_renderer);
+  f.world = nbv::sim::World::Create(
+      nbv::sim::LoadScenario(std::string(NBV_SOURCE_DIR) + "/scenarios/scenario3.yaml"));
   f.pipeline = std::make_unique<harness::ViewPipeline>(*f.world, f.config.reconstruction,
                                                        f.config.self_filter);
   f.sensor = std::make_unique<nbv::sim::RgbdSensor>(*f.world, f.pipeline->renderer());
@@ -201,14 +189,35 @@ void BM_SensorCapture(benchmark::State& state) {
 }
 BENCHMARK(BM_SensorCapture)->Unit(benchmark::kMillisecond);
 
+// The fixture's scenario with the projector shadowing of the paper noise profile switched on (the
+// profile leaves it off), with its own renderer and sensor; built on first use, never destroyed
+// (as Get's fixture).
+struct Shadowed {
+  std::unique_ptr<nbv::sim::World> world;
+  std::unique_ptr<nbv::sim::Renderer> renderer;
+  std::unique_ptr<nbv::sim::RgbdSensor> sensor;
+};
+
+Shadowed& GetShadowed(const Fixture& f) {
+  static Shadowed& s = *new Shadowed;
+  if (s.world) return s;
+  nbv::sim::Scenario scenario = f.world->scenario();
+  scenario.config.noise.paper.shadowing.enabled = true;
+  s.world = nbv::sim::World::Create(scenario);
+  s.renderer = nbv::sim::Renderer::Create(*s.world);
+  s.sensor = std::make_unique<nbv::sim::RgbdSensor>(*s.world, *s.renderer);
+  return s;
+}
+
 // The same capture with the projector shadowing on: the projector's depth pass, 5 cm beside the
 // camera, and the shadow test of every pixel against it come on top.
 void BM_SensorCaptureWithShadowing(benchmark::State& state) {
   Fixture& f = Get();
+  Shadowed& shadowed = GetShadowed(f);
   nbv::Rng rng(1);
   for (auto _ : state) {
-    f.shadowed_renderer->SetJoints(f.next.q);
-    benchmark::DoNotOptimize(f.shadowed_sensor->Capture(f.next.T_W_C, rng));
+    shadowed.renderer->SetJoints(f.next.q);
+    benchmark::DoNotOptimize(shadowed.sensor->Capture(f.next.T_W_C, rng));
   }
   SetStateCounters(state, f);
 }
