@@ -155,19 +155,41 @@ int RobotModel::DofIndex(const std::string& joint_name) const {
 }
 
 std::vector<Pose> RobotModel::LinkPoses(const Eigen::VectorXd& q) const {
+  std::vector<Pose> T_W_L;
+  LinkPoses(q, &T_W_L);
+  return T_W_L;
+}
+
+void RobotModel::LinkPoses(const Eigen::VectorXd& q, std::vector<Pose>* T_W_L) const {
   NBV_CHECK(q.size() == num_dofs());
-  std::vector<Pose> T_W_L(links_.size(), Pose::Identity());
+  T_W_L->resize(links_.size());
   for (size_t i = 0; i < links_.size(); ++i) {
     const RobotLink& link = links_[i];
-    Pose T_P_L = link.T_P_J;
-    if (link.joint_type == JointType::kRevolute) {
-      T_P_L = T_P_L * Eigen::AngleAxisd(q[link.dof], link.axis);
-    } else if (link.joint_type == JointType::kPrismatic) {
-      T_P_L = T_P_L * Eigen::Translation3d(q[link.dof] * link.axis);
+    Pose& out = (*T_W_L)[i];
+    if (link.parent < 0 || link.joint_type == JointType::kPrismatic) {
+      Pose T_P_L = link.T_P_J;
+      if (link.joint_type == JointType::kRevolute) {
+        T_P_L = T_P_L * Eigen::AngleAxisd(q[link.dof], link.axis);
+      } else if (link.joint_type == JointType::kPrismatic) {
+        T_P_L = T_P_L * Eigen::Translation3d(q[link.dof] * link.axis);
+      }
+      out = link.parent >= 0 ? (*T_W_L)[link.parent] * T_P_L : T_P_L;
+      continue;
     }
-    T_W_L[i] = link.parent >= 0 ? T_W_L[link.parent] * T_P_L : T_P_L;
+    // A revolute or fixed joint below the root: the operations of T_W_P * (T_P_J * R) as
+    // Eigen's isometry products compute them (the joint rotation R turns the linear part only),
+    // without their temporaries.
+    const Pose& T_W_P = (*T_W_L)[link.parent];
+    if (link.joint_type == JointType::kRevolute) {
+      const Eigen::Matrix3d R_P_L =
+          link.T_P_J.linear() * Eigen::AngleAxisd(q[link.dof], link.axis).toRotationMatrix();
+      out.linear() = T_W_P.linear() * R_P_L;
+    } else {
+      out.linear() = T_W_P.linear() * link.T_P_J.linear();
+    }
+    out.translation() = T_W_P.linear() * link.T_P_J.translation() + T_W_P.translation();
+    out.makeAffine();
   }
-  return T_W_L;
 }
 
 Pose RobotModel::LinkPose(const Eigen::VectorXd& q, int link) const {

@@ -56,6 +56,9 @@ class RobotModel {
 
   // World poses of every link at joint values q (size num_dofs()).
   std::vector<Pose> LinkPoses(const Eigen::VectorXd& q) const;
+  // The same into *T_W_L (resized to links().size()), reusing its storage: for callers that pose
+  // the robot at many states in a row (playback, validity checks).
+  void LinkPoses(const Eigen::VectorXd& q, std::vector<Pose>* T_W_L) const;
   Pose LinkPose(const Eigen::VectorXd& q, int link) const;
 
  private:

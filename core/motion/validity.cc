@@ -30,9 +30,9 @@ bool StateValidity::IsValid(const Eigen::VectorXd& q) const {
     }
     return true;
   }
-  const std::vector<Pose> link_poses = robot_->LinkPoses(q);
+  robot_->LinkPoses(q, &link_poses_);
   for (const CollisionChecker* checker : checkers_) {
-    if (checker->InCollisionAt(q, link_poses)) return false;
+    if (checker->InCollisionAt(q, link_poses_)) return false;
   }
   return true;
 }

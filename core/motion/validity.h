@@ -32,8 +32,9 @@ class CollisionChecker {
 // The validity of a configuration as planners and IK queries see it: joint limits first, then
 // every added checker in the order added. Checkers are not owned and must outlive this object.
 // IsValid computes the link poses once when some checker uses them
-// (CollisionChecker::InCollisionAt). Every checker must be made for the same robot model (the one
-// given here).
+// (CollisionChecker::InCollisionAt), into storage it keeps from call to call: like the checkers,
+// one object is not for concurrent use. Every checker must be made for the same robot model (the
+// one given here).
 class StateValidity {
  public:
   explicit StateValidity(const RobotModel& robot);
@@ -51,7 +52,8 @@ class StateValidity {
  private:
   const RobotModel* robot_;
   std::vector<const CollisionChecker*> checkers_;
-  bool uses_link_poses_ = false;  // some checker takes the link poses
+  bool uses_link_poses_ = false;          // some checker takes the link poses
+  mutable std::vector<Pose> link_poses_;  // IsValid's, at its latest q
 };
 
 }  // namespace nbv::motion

@@ -111,6 +111,50 @@ TEST(RobotModelTest, RetractableArmHangsFromGantryAtWorldCoordinates) {
   EXPECT_LT((relative.translation() - expected.translation()).norm(), 1e-9);
 }
 
+// Each link pose as the composition of Eigen isometries: the parent's pose times the joint frame
+// times the joint's rotation or translation.
+std::vector<Pose> ComposedLinkPoses(const RobotModel& robot, const Eigen::VectorXd& q) {
+  std::vector<Pose> T_W_L;
+  for (const RobotLink& link : robot.links()) {
+    Pose T_P_L = link.T_P_J;
+    if (link.joint_type == JointType::kRevolute) {
+      T_P_L = T_P_L * Eigen::AngleAxisd(q[link.dof], link.axis);
+    } else if (link.joint_type == JointType::kPrismatic) {
+      T_P_L = T_P_L * Eigen::Translation3d(q[link.dof] * link.axis);
+    }
+    T_W_L.push_back(link.parent >= 0 ? T_W_L[static_cast<size_t>(link.parent)] * T_P_L : T_P_L);
+  }
+  return T_W_L;
+}
+
+// LinkPoses computes the composition's operations without its temporaries: the poses must be
+// those of the composition bit for bit (results depend on them), on both mounts, whether the
+// output vector is new or reused.
+TEST(RobotModelTest, LinkPosesAreTheComposedIsometriesBitForBit) {
+  for (const std::string mount : {"static_mount.urdf", "retractable_mount.urdf"}) {
+    const RobotModel robot = RobotModel::Load(kModels + mount, kModels + "ur5e.urdf");
+    Rng rng(31);
+    std::vector<Pose> reused;
+    for (int trial = 0; trial < 20000; ++trial) {
+      const Eigen::VectorXd q = RandomJoints(robot, rng);
+      const std::vector<Pose> expected = ComposedLinkPoses(robot, q);
+      robot.LinkPoses(q, &reused);
+      const std::vector<Pose> fresh = robot.LinkPoses(q);
+      ASSERT_EQ(fresh.size(), expected.size());
+      ASSERT_EQ(reused.size(), expected.size());
+      for (size_t i = 0; i < expected.size(); ++i) {
+        ASSERT_TRUE(fresh[i].matrix() == expected[i].matrix())
+            << mount << ", link " << robot.links()[i].name << ", trial " << trial << ":\n"
+            << fresh[i].matrix() << "\nexpected\n"
+            << expected[i].matrix();
+        ASSERT_TRUE(reused[i].matrix() == expected[i].matrix())
+            << mount << ", link " << robot.links()[i].name << ", trial " << trial
+            << " (reused output)";
+      }
+    }
+  }
+}
+
 TEST(RobotModelTest, MissingUrdfIsInputErrorNamingTheFile) {
   try {
     RobotModel::Load("/nonexistent/mount.urdf", kModels + "ur5e.urdf");
