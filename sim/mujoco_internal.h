@@ -3,6 +3,7 @@
 // Access to the MuJoCo side of a World, for the sim/ .cc files only. MuJoCo's own headers stay in
 // the .cc files; its types are only named here.
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -32,7 +33,10 @@ struct RobotGeom {
 // robot_collision.cc. The static geoms (room, fixed mount parts, plants) are posed once by
 // mj_kinematics; SetJoints poses the robot's moving collision geoms at q from the robot model's
 // kinematics (the same bodies the MJCF was generated from), so a query costs the robot's forward
-// kinematics, not a pass over every plant geom. Not thread-safe.
+// kinematics, not a pass over every plant geom. A moving geom's centre is posed at once, its
+// rotation only when a test first needs it (most pairs end at the bounding-sphere test, which
+// needs the centres alone); both are the link pose times the geom's pose in the link, bit for
+// bit. Not thread-safe.
 class CollisionScene {
  public:
   explicit CollisionScene(const World& world);
@@ -42,7 +46,6 @@ class CollisionScene {
 
   const World& world() const { return *world_; }
   const mjModel_* model() const { return model_; }
-  const mjData_* data() const { return data_; }
   // Every collision geom of the robot, in geom id order.
   const std::vector<RobotGeom>& robot_geoms() const { return robot_geoms_; }
 
@@ -64,13 +67,27 @@ class CollisionScene {
   // Bounding-sphere centre of a geom at the current poses.
   Eigen::Vector3d GeomCenter(int geom) const;
   double GeomRadius(int geom) const;
+  // A geom's rotation (its axes as columns, in the world) at the current poses.
+  Eigen::Matrix3d GeomRotation(int geom) const;
 
  private:
+  // Writes the rotation of geom into MuJoCo's geom_xmat if it is a moving robot geom whose
+  // rotation at the current poses is not there yet.
+  void PoseRotation(int geom) const;
+
   const World* world_;
   const mjModel_* model_;
   mjData_* data_ = nullptr;
   std::vector<RobotGeom> robot_geoms_;
   std::vector<const RobotGeom*> moving_;
+  std::vector<int> moving_index_;  // by geom id: the index into moving_, -1 for other geoms
+  std::vector<int> posed_links_;   // the links that carry a moving geom
+  // The latest link poses (SetJoints computes them here; SetLinkPoses copies posed_links_).
+  std::vector<Pose> link_poses_;
+  // SetLinkPoses counts up; a moving geom's rotation in geom_xmat is current when its entry of
+  // rotation_posed_ equals it.
+  uint64_t pose_count_ = 0;
+  mutable std::vector<uint64_t> rotation_posed_;
 };
 
 }  // namespace nbv::sim::internal

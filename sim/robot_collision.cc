@@ -59,30 +59,66 @@ CollisionScene::CollisionScene(const World& world)
         MakePose(Eigen::Vector3d(p[0], p[1], p[2]), Eigen::Quaterniond(w[0], w[1], w[2], w[3]));
     robot_geoms_.push_back(rg);
   }
+  moving_index_.assign(static_cast<size_t>(model_->ngeom), -1);
+  std::vector<bool> posed(robot.links().size(), false);
   for (const RobotGeom& rg : robot_geoms_) {
-    if (rg.moving) moving_.push_back(&rg);
+    if (!rg.moving) continue;
+    moving_index_[static_cast<size_t>(rg.geom)] = static_cast<int>(moving_.size());
+    moving_.push_back(&rg);
+    posed[static_cast<size_t>(rg.link)] = true;
   }
+  for (size_t link = 0; link < posed.size(); ++link) {
+    if (posed[link]) posed_links_.push_back(static_cast<int>(link));
+  }
+  link_poses_.assign(robot.links().size(), Pose::Identity());
+  // Geoms start as mj_kinematics posed them; pose_count_ starts above every entry.
+  rotation_posed_.assign(moving_.size(), 0);
+  pose_count_ = 1;
 }
 
 CollisionScene::~CollisionScene() { mj_deleteData(data_); }
 
 void CollisionScene::SetJoints(const Eigen::VectorXd& q) {
-  SetLinkPoses(q, world_->robot().LinkPoses(q));
+  world_->robot().LinkPoses(q, &link_poses_);
+  SetLinkPoses(q, link_poses_);
 }
 
 void CollisionScene::SetLinkPoses(const Eigen::VectorXd& q, const std::vector<Pose>& T_W_L) {
   const motion::RobotModel& robot = world_->robot();
   NBV_CHECK(q.size() == robot.num_dofs());
   NBV_CHECK(T_W_L.size() == robot.links().size());
-  for (const RobotGeom* rg : moving_) {
-    const Pose T_W_G = T_W_L[rg->link] * rg->T_L_G;
-    mjtNum* xpos = data_->geom_xpos + 3 * rg->geom;
-    mjtNum* xmat = data_->geom_xmat + 9 * rg->geom;
-    for (int r = 0; r < 3; ++r) {
-      xpos[r] = T_W_G.translation()[r];
-      for (int c = 0; c < 3; ++c) xmat[3 * r + c] = T_W_G.linear()(r, c);  // row-major
-    }
+  if (&T_W_L != &link_poses_) {
+    for (int link : posed_links_) link_poses_[link] = T_W_L[link];
   }
+  // The translation of T_W_L[link] * T_L_G as Eigen's product of two isometries computes it;
+  // the rotation, its linear part, waits for PoseRotation.
+  for (const RobotGeom* rg : moving_) {
+    const Pose& T_W_Lk = link_poses_[rg->link];
+    const Eigen::Vector3d p = T_W_Lk.linear() * rg->T_L_G.translation() + T_W_Lk.translation();
+    mjtNum* xpos = data_->geom_xpos + 3 * rg->geom;
+    for (int r = 0; r < 3; ++r) xpos[r] = p[r];
+  }
+  ++pose_count_;
+}
+
+void CollisionScene::PoseRotation(int geom) const {
+  const int index = moving_index_[static_cast<size_t>(geom)];
+  if (index < 0 || rotation_posed_[index] == pose_count_) return;
+  const RobotGeom& rg = *moving_[index];
+  const Eigen::Matrix3d R = link_poses_[rg.link].linear() * rg.T_L_G.linear();
+  mjtNum* xmat = data_->geom_xmat + 9 * geom;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) xmat[3 * r + c] = R(r, c);  // row-major
+  }
+  rotation_posed_[index] = pose_count_;
+}
+
+Eigen::Matrix3d CollisionScene::GeomRotation(int geom) const {
+  PoseRotation(geom);
+  const mjtNum* m = data_->geom_xmat + 9 * geom;
+  Eigen::Matrix3d R;
+  R << m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8];
+  return R;
 }
 
 Eigen::Vector3d CollisionScene::GeomCenter(int geom) const {
@@ -117,7 +153,7 @@ bool BoxHalfExtents(const mjModel* m, int g, Eigen::Vector3d* h) {
   }
 }
 
-using GeomRotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>;
+using XmatRotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>;
 
 }  // namespace
 
@@ -128,8 +164,10 @@ using GeomRotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajo
 bool CollisionScene::BoxesApartBy(int g1, int g2, double gap) const {
   Eigen::Vector3d h1, h2;
   if (!BoxHalfExtents(model_, g1, &h1) || !BoxHalfExtents(model_, g2, &h2)) return false;
-  const GeomRotation R1(data_->geom_xmat + 9 * g1);  // columns: the geom's axes in the world
-  const GeomRotation R2(data_->geom_xmat + 9 * g2);
+  PoseRotation(g1);
+  PoseRotation(g2);
+  const XmatRotation R1(data_->geom_xmat + 9 * g1);  // columns: the geom's axes in the world
+  const XmatRotation R2(data_->geom_xmat + 9 * g2);
   const Eigen::Vector3d t = GeomCenter(g2) - GeomCenter(g1);
   const Eigen::Matrix3d abs_R = (R1.transpose() * R2).cwiseAbs();  // |axis i of 1 . axis j of 2|
   const Eigen::Vector3d t1 = R1.transpose() * t;
@@ -149,6 +187,7 @@ bool CollisionScene::Touching(int geom_a, int geom_b, double margin_m) const {
   const double r2 = model_->geom_rbound[g2];
   if (t1 == mjGEOM_PLANE) {
     // Planes collide as infinite half-spaces; the normal is the plane's local z.
+    PoseRotation(g1);
     const mjtNum* R = data_->geom_xmat + 9 * g1;
     const Eigen::Vector3d normal(R[2], R[5], R[8]);
     if (normal.dot(c2 - GeomCenter(g1)) > r2 + margin_m) return false;
@@ -168,6 +207,8 @@ bool CollisionScene::NarrowphaseTouching(int geom_a, int geom_b, double margin_m
   const int t1 = model_->geom_type[g1], t2 = model_->geom_type[g2];
   mjfCollision collide = mjCOLLISIONFUNC[t1][t2];
   NBV_CHECK_MSG(collide != nullptr, "MuJoCo has no collision function for this geom pair");
+  PoseRotation(g1);
+  PoseRotation(g2);
   mjContact contacts[mjMAXCONPAIR];
   const int n = collide(model_, data_, contacts, g1, g2, margin_m);
   for (int i = 0; i < n; ++i) {

@@ -254,6 +254,47 @@ TEST(CollisionSceneTest, BoxTestKeepsTheNarrowphasesAnswerForEveryPair) {
   EXPECT_GT(ruled_out, apart / 4) << "the box test should rule out most pairs that are apart";
 }
 
+// A moving geom's centre is posed at once and its rotation when first asked for; both must be
+// the link pose times the geom's pose in the link, bit for bit, at every state, whether the scene
+// computed the link poses (SetJoints) or was given them (SetLinkPoses), and however many states
+// ago a geom's rotation was last asked for.
+TEST(CollisionSceneTest, PosesEveryMovingGeomAsItsLinkPoseTimesItsOffset) {
+  const auto world = World::Create(BareStaticScenario());
+  internal::CollisionScene scene(*world);
+  const motion::RobotModel& robot = world->robot();
+  Rng rng(23);
+  int checked = 0;
+  for (int state = 0; state < 50; ++state) {
+    Eigen::VectorXd q(robot.num_dofs());
+    for (int i = 0; i < q.size(); ++i)
+      q[i] = rng.Uniform(robot.lower_limit(i), robot.upper_limit(i));
+    const std::vector<Pose> T_W_L = robot.LinkPoses(q);
+    if (state % 2 == 0) {
+      scene.SetJoints(q);
+    } else {
+      scene.SetLinkPoses(q, T_W_L);
+    }
+    int index = 0;
+    for (const auto& rg : scene.robot_geoms()) {
+      if (!rg.moving) continue;
+      const Pose T_W_G = T_W_L[rg.link] * rg.T_L_G;
+      // Each geom's rotation is left unasked at every third state, and asked for at the next.
+      if ((index++ + state) % 3 != 0) {
+        EXPECT_TRUE(scene.GeomRotation(rg.geom) == T_W_G.linear())
+            << "geom " << rg.geom << ", state " << state << ": rotation\n"
+            << scene.GeomRotation(rg.geom) << "\nexpected\n"
+            << T_W_G.linear();
+        ++checked;
+      }
+      EXPECT_TRUE(scene.GeomCenter(rg.geom) == T_W_G.translation())
+          << "geom " << rg.geom << ", state " << state << ": centre "
+          << scene.GeomCenter(rg.geom).transpose() << ", expected "
+          << T_W_G.translation().transpose();
+    }
+  }
+  EXPECT_GT(checked, 100) << "too few rotations compared";
+}
+
 TEST(RobotCollisionPlantTest, FruitRightAtTheToolIsNoCollision) {
   // A plant placed so that its first fruit's centre is at the camera of the arm at q.
   const Eigen::VectorXd q = Arm(-M_PI / 4, -0.3, 0.8, -0.5, -M_PI / 2, 0);
