@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "core/common/check.h"
+#include "core/geometry/box_set.h"
 #include "sim/labels.h"
 #include "sim/mujoco_internal.h"
 
@@ -40,6 +41,8 @@ struct TrajectoryExecutor::Impl {
   ExecutionConfig config;
   std::vector<int> robot_geoms;  // moving robot collision geoms
   std::vector<PlantGroup> plants;
+  BoxSet plant_boxes;                    // plants[i].box, in order
+  mutable Eigen::ArrayXd plant_squared;  // squared distances to them, one per plant
   Eigen::VectorXd lever_arms;
   double max_speed_mps = 0.0;
 
@@ -63,15 +66,16 @@ struct TrajectoryExecutor::Impl {
       // reach fails Touching's own bounding-sphere test: skipping it changes nothing. The test is
       // on squared distances with a 1 um slack, far beyond their rounding.
       const double reach_squared = (radius + 1e-6) * (radius + 1e-6);
-      double nearest_squared = std::numeric_limits<double>::infinity();
-      for (const PlantGroup& plant : plants) {
-        const double plant_squared = plant.box.squaredExteriorDistance(center);
-        nearest_squared = std::min(nearest_squared, plant_squared);
-        if (plant_squared > reach_squared) continue;
-        for (const Chunk& chunk : plant.chunks) {
-          if (chunk.box.squaredExteriorDistance(center) > reach_squared) continue;
-          for (int p : chunk.geoms) {
-            if (Collidable(r, p) && scene.Touching(r, p, 0.0)) touched->push_back(p);
+      const double nearest_squared = plant_boxes.SquaredDistances(center, &plant_squared);
+      // The plants' boxes first, all at once; their chunks only for a box within reach.
+      if (nearest_squared <= reach_squared) {
+        for (size_t i = 0; i < plants.size(); ++i) {
+          if (plant_squared[static_cast<Eigen::Index>(i)] > reach_squared) continue;
+          for (const Chunk& chunk : plants[i].chunks) {
+            if (chunk.box.squaredExteriorDistance(center) > reach_squared) continue;
+            for (int p : chunk.geoms) {
+              if (Collidable(r, p) && scene.Touching(r, p, 0.0)) touched->push_back(p);
+            }
           }
         }
       }
@@ -159,6 +163,7 @@ TrajectoryExecutor::TrajectoryExecutor(const World& world, const ExecutionConfig
     }
     impl_->plants.push_back(std::move(plant));
   }
+  for (const Impl::PlantGroup& plant : impl_->plants) impl_->plant_boxes.Add(plant.box);
 }
 
 TrajectoryExecutor::~TrajectoryExecutor() = default;

@@ -2,6 +2,7 @@ nbv_add_test(common_test SOURCES common/eigen_blocking_test.cc common/radix_sort
   DEPS nbv_common)
 nbv_add_test(geometry_test SOURCES geometry/triangle_mesh_test.cc geometry/intrinsics_test.cc
   geometry/kd_tree_test.cc geometry/radius_grid_test.cc geometry/voxel_set_test.cc
+  geometry/box_set_test.cc
   DEPS nbv_geometry)
 nbv_add_test(config_test SOURCES config/yaml_archive_test.cc config/json_archive_test.cc config/csv_archive_test.cc DEPS nbv_config)
 nbv_add_test(perception_test SOURCES perception/fruit_mask_test.cc perception/depth_to_cloud_test.cc
