@@ -29,6 +29,8 @@ struct TrajectoryExecutor::Impl {
   struct Chunk {
     Eigen::AlignedBox3d box;
     std::vector<int> geoms;
+    // Bounding sphere of each geom (centre, radius): plants do not move.
+    std::vector<Eigen::Vector4d> spheres;
   };
   struct PlantGroup {
     Eigen::AlignedBox3d box;  // bounds every collision geom's bounding sphere
@@ -73,7 +75,15 @@ struct TrajectoryExecutor::Impl {
           if (plant_squared[static_cast<Eigen::Index>(i)] > reach_squared) continue;
           for (const Chunk& chunk : plants[i].chunks) {
             if (chunk.box.squaredExteriorDistance(center) > reach_squared) continue;
-            for (int p : chunk.geoms) {
+            for (size_t j = 0; j < chunk.geoms.size(); ++j) {
+              // Touching's own first test, the bounding spheres, on squared distances with the
+              // same 1 um slack: a pair skipped here is one it rejects.
+              const Eigen::Vector4d& sphere = chunk.spheres[j];
+              const double both = radius + sphere[3] + 1e-6;
+              if ((sphere.head<3>() - center).squaredNorm() > both * both) continue;
+              // A geom that another robot geom touches at this state is in the set already.
+              const int p = chunk.geoms[j];
+              if (std::find(touched->begin(), touched->end(), p) != touched->end()) continue;
               if (Collidable(r, p) && scene.Touching(r, p, 0.0)) touched->push_back(p);
             }
           }
@@ -137,6 +147,7 @@ TrajectoryExecutor::TrajectoryExecutor(const World& world, const ExecutionConfig
       const Eigen::Vector3d r = Eigen::Vector3d::Constant(m->geom_rbound[g]);
       chunk.box.extend(c - r);
       chunk.box.extend(c + r);
+      chunk.spheres.emplace_back(c.x(), c.y(), c.z(), m->geom_rbound[g]);
     }
     chunk.geoms = std::move(geoms);
     return chunk;
