@@ -3,6 +3,7 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
+#include <limits>
 #include <utility>
 
 #include <Eigen/Geometry>
@@ -224,6 +225,10 @@ struct RobotCollisionChecker::Impl {
   struct Pair {
     int a, b;  // geom ids
     double margin_m;
+    // Beyond this squared distance of their centres, Touching's bounding-sphere test rejects the
+    // pair: (both radii + margin + 1 um)^2, the slack far beyond the rounding of either test.
+    // Infinite for pairs with a plane, which Touching tests otherwise.
+    double reach_squared;
   };
   std::vector<Pair> pairs;
   std::vector<std::string> geom_names;  // by geom id, for diagnostics
@@ -233,9 +238,21 @@ struct RobotCollisionChecker::Impl {
   // Whether some checked pair touches at the scene's current poses (the first one ends it).
   bool AnyPairTouching() const {
     for (const Pair& pair : pairs) {
+      if ((scene.GeomCenter(pair.a) - scene.GeomCenter(pair.b)).squaredNorm() >
+          pair.reach_squared) {
+        continue;
+      }
       if (scene.Touching(pair.a, pair.b, pair.margin_m)) return true;
     }
     return false;
+  }
+
+  void AddPair(int a, int b, double margin_m) {
+    const mjModel* m = scene.model();
+    const bool plane = m->geom_type[a] == mjGEOM_PLANE || m->geom_type[b] == mjGEOM_PLANE;
+    const double reach = m->geom_rbound[a] + m->geom_rbound[b] + margin_m + 1e-6;
+    pairs.push_back(
+        {a, b, margin_m, plane ? std::numeric_limits<double>::infinity() : reach * reach});
   }
 };
 
@@ -265,7 +282,7 @@ RobotCollisionChecker::RobotCollisionChecker(const World& world, const RobotColl
     const internal::RobotGeom& a = geoms[i];
     const bool a_active = a.arm && a.moving;
     if (a_active) {
-      for (int g : room) impl_->pairs.push_back({a.geom, g, config.margin_m});
+      for (int g : room) impl_->AddPair(a.geom, g, config.margin_m);
     }
     for (size_t j = i + 1; j < geoms.size(); ++j) {
       const internal::RobotGeom& b = geoms[j];
@@ -275,7 +292,7 @@ RobotCollisionChecker::RobotCollisionChecker(const World& world, const RobotColl
       if (rigid_parent(body_a) == body_b || rigid_parent(body_b) == body_a) continue;
       // The arm's own links sit closer than any useful margin by design (the wrist housings).
       const bool self = a.arm && b.arm;
-      impl_->pairs.push_back({a.geom, b.geom, self ? 0.0 : config.margin_m});
+      impl_->AddPair(a.geom, b.geom, self ? 0.0 : config.margin_m);
     }
   }
 }
