@@ -670,6 +670,17 @@ std::vector<CellKey> OccupancyMap::CellKeys(CellState state,
   return keys;
 }
 
+std::vector<Eigen::Vector3i> OccupancyMap::OccupiedCells() const {
+  // Every key's cell centre lies in the map's box, so CellKeys(kOccupied) lists every code.
+  std::vector<Eigen::Vector3i> cells;
+  cells.reserve(impl_->occupied_codes.size());
+  for (const std::uint64_t code : impl_->occupied_codes) {
+    const CellKey k = CellKeyOfCode(code);
+    cells.emplace_back(int{k.x} - kKeyCenter, int{k.y} - kKeyCenter, int{k.z} - kKeyCenter);
+  }
+  return cells;
+}
+
 std::vector<CellKey> OccupancyMap::RoiKeys() const {
   std::vector<CellKey> keys(impl_->roi_keys.begin(), impl_->roi_keys.end());
   std::sort(keys.begin(), keys.end(),

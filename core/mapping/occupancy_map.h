@@ -251,6 +251,10 @@ class OccupancyMap {
   // The same, restricted to cells whose centre lies in box_W (closed); subtrees outside the box
   // are not visited.
   std::vector<CellKey> CellKeys(CellState state, const Eigen::AlignedBox3d& box_W) const;
+  // The occupied cells of CellKeys(kOccupied), in its order, each as its key minus 32768 on
+  // every axis (mapping::VoxelCellOf: the cell indices of a VoxelSet at the map's resolution),
+  // without the keys in between: for the motion planner's snapshot after every view.
+  std::vector<Eigen::Vector3i> OccupiedCells() const;
   // The ROI cells, in Morton order.
   std::vector<CellKey> RoiKeys() const;
   size_t NumRoiCells() const;

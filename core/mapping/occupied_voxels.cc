@@ -21,7 +21,7 @@ Eigen::Vector3i VoxelCellOf(const CellKey& key) {
 }
 
 VoxelSet OccupiedVoxels(const OccupancyMap& map) {
-  return FromKeys(map.resolution_m(), map.CellKeys(CellState::kOccupied));
+  return VoxelSet::FromCells(map.resolution_m(), map.OccupiedCells());
 }
 
 VoxelSet OccupiedVoxels(const OccupancyMap& map, const Eigen::AlignedBox3d& box_W) {

@@ -75,6 +75,19 @@ TEST(OccupiedVoxelsTest, MembersAreExactlyTheMapsOccupiedCells) {
   }
 }
 
+// The snapshot's direct path: the cells of CellKeys(kOccupied), in its order, none missing or
+// added.
+TEST(OccupiedVoxelsTest, OccupiedCellsAreTheOccupiedKeysCellsInOrder) {
+  const OccupancyMap map = ScatteredMap();
+  const std::vector<CellKey> keys = map.CellKeys(CellState::kOccupied);
+  const std::vector<Eigen::Vector3i> cells = map.OccupiedCells();
+  ASSERT_GT(keys.size(), 100u);
+  ASSERT_EQ(cells.size(), keys.size());
+  for (size_t i = 0; i < keys.size(); ++i) {
+    ASSERT_EQ(cells[i], VoxelCellOf(keys[i])) << "cell " << i;
+  }
+}
+
 // Point queries: the set answers like map.State == kOccupied, whether the point's cell is
 // occupied, free (the rays) or unknown (never observed).
 TEST(OccupiedVoxelsTest, ContainsAgreesWithTheMapStateAtEveryPoint) {
