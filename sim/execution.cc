@@ -41,7 +41,9 @@ struct TrajectoryExecutor::Impl {
 
   mutable internal::CollisionScene scene;
   ExecutionConfig config;
-  std::vector<int> robot_geoms;  // moving robot collision geoms
+  // Moving robot collision geoms, those of distal links first (they come nearest the plants).
+  std::vector<int> robot_geoms;
+  Eigen::AlignedBox3d all_plants;  // around every plant's box
   std::vector<PlantGroup> plants;
   BoxSet plant_boxes;                    // plants[i].box, in order
   mutable Eigen::ArrayXd plant_squared;  // squared distances to them, one per plant
@@ -68,6 +70,12 @@ struct TrajectoryExecutor::Impl {
       // reach fails Touching's own bounding-sphere test: skipping it changes nothing. The test is
       // on squared distances with a 1 um slack, far beyond their rounding.
       const double reach_squared = (radius + 1e-6) * (radius + 1e-6);
+      // The box around all plants is no farther than any plant's box (per axis, lo - x and
+      // x - hi only grow from it to a plant's box, in floating point as well): a geom whose
+      // distance to it is out of reach and no less than the gap so far touches nothing and
+      // leaves the gap as it is.
+      const double all_squared = all_plants.squaredExteriorDistance(center);
+      if (all_squared > reach_squared && std::sqrt(all_squared) - radius >= gap) continue;
       const double nearest_squared = plant_boxes.SquaredDistances(center, &plant_squared);
       // The plants' boxes first, all at once; their chunks only for a box within reach.
       if (nearest_squared <= reach_squared) {
@@ -113,12 +121,18 @@ TrajectoryExecutor::TrajectoryExecutor(const World& world, const ExecutionConfig
 
   // The geometry each link carries, then the reach of each link's subtree from its origin.
   std::vector<double> reach(links.size(), 0.0);
+  std::vector<const internal::RobotGeom*> moving;
   for (const auto& rg : impl_->scene.robot_geoms()) {
     if (!rg.moving) continue;
-    impl_->robot_geoms.push_back(rg.geom);
+    moving.push_back(&rg);
     reach[rg.link] =
         std::max(reach[rg.link], rg.T_L_G.translation().norm() + m->geom_rbound[rg.geom]);
   }
+  // Evaluate's result does not depend on the order (a set and a minimum); distal first makes
+  // the gap small early, so that the geoms far from all plants are skipped.
+  std::stable_sort(moving.begin(), moving.end(),
+                   [](const auto* a, const auto* b) { return a->link > b->link; });
+  for (const auto* rg : moving) impl_->robot_geoms.push_back(rg->geom);
   auto travel = [&](const motion::RobotLink& link) {
     if (link.joint_type != motion::JointType::kPrismatic) return 0.0;
     return std::max(std::abs(robot.lower_limit(link.dof)), std::abs(robot.upper_limit(link.dof)));
@@ -174,7 +188,10 @@ TrajectoryExecutor::TrajectoryExecutor(const World& world, const ExecutionConfig
     }
     impl_->plants.push_back(std::move(plant));
   }
-  for (const Impl::PlantGroup& plant : impl_->plants) impl_->plant_boxes.Add(plant.box);
+  for (const Impl::PlantGroup& plant : impl_->plants) {
+    impl_->plant_boxes.Add(plant.box);
+    impl_->all_plants.extend(plant.box);
+  }
 }
 
 TrajectoryExecutor::~TrajectoryExecutor() = default;
