@@ -72,9 +72,8 @@ CollisionScene::CollisionScene(const World& world)
     if (posed[link]) posed_links_.push_back(static_cast<int>(link));
   }
   link_poses_.assign(robot.links().size(), Pose::Identity());
-  // Geoms start as mj_kinematics posed them; pose_count_ starts above every entry.
-  rotation_posed_.assign(moving_.size(), 0);
-  pose_count_ = 1;
+  // Until the first SetLinkPoses, every geom is where mj_kinematics put it, rotation included.
+  rotation_posed_.assign(moving_.size(), pose_count_);
 }
 
 CollisionScene::~CollisionScene() { mj_deleteData(data_); }

@@ -295,6 +295,29 @@ TEST(CollisionSceneTest, PosesEveryMovingGeomAsItsLinkPoseTimesItsOffset) {
   EXPECT_GT(checked, 100) << "too few rotations compared";
 }
 
+// Before any SetJoints the scene is MuJoCo's own kinematics of the model (qpos0), rotations too.
+TEST(CollisionSceneTest, BeforeAnyJointsGeomsAreWhereMujocoPutsThem) {
+  const auto world = World::Create(BareStaticScenario());
+  const internal::CollisionScene scene(*world);
+  const mjModel* m = scene.model();
+  mjData* d = mj_makeData(m);
+  mj_kinematics(m, d);
+  int moving = 0;
+  for (const auto& rg : scene.robot_geoms()) {
+    if (!rg.moving) continue;
+    ++moving;
+    const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> expected(d->geom_xmat + 9 * rg.geom);
+    EXPECT_TRUE(scene.GeomRotation(rg.geom) == Eigen::Matrix3d(expected))
+        << "geom " << rg.geom << ":\n"
+        << scene.GeomRotation(rg.geom) << "\nMuJoCo\n"
+        << expected;
+    EXPECT_TRUE(scene.GeomCenter(rg.geom) == Eigen::Vector3d(d->geom_xpos + 3 * rg.geom))
+        << "geom " << rg.geom;
+  }
+  mj_deleteData(d);
+  EXPECT_GT(moving, 0);
+}
+
 TEST(RobotCollisionPlantTest, FruitRightAtTheToolIsNoCollision) {
   // A plant placed so that its first fruit's centre is at the camera of the arm at q.
   const Eigen::VectorXd q = Arm(-M_PI / 4, -0.3, 0.8, -0.5, -M_PI / 2, 0);
