@@ -170,9 +170,9 @@ TEST_F(StaticArmCollisionTest, MarginMakesNearMissesCollide) {
       << Join(cautious.CollidingPairs(world_->HomeJoints()));
 }
 
-TEST(RobotCollisionRoomTest, WristDrivenIntoTheFloorCollides) {
-  // Neither scenario mount lets the arm reach the floor, so this world puts the arm on a 0.2 m
-  // pole.
+// Neither scenario mount lets the arm reach the floor, so this world puts the arm on a 0.2 m pole
+// (with `extra` scenario YAML, e.g. walls).
+std::unique_ptr<World> LowPoleWorld(const std::string& extra = "") {
   const std::string urdf = harness::testing::MakeTempDir("low_pole") + "/low_pole.urdf";
   std::ofstream(urdf) << R"(<?xml version="1.0"?>
 <robot name="low_mount">
@@ -187,8 +187,12 @@ TEST(RobotCollisionRoomTest, WristDrivenIntoTheFloorCollides) {
   <link name="arm_mount"/>
 </robot>
 )";
-  const auto world = World::Create(InlineScenario(
-      "low_pole_" + std::to_string(getpid()), "arm: {mount: static, mount_urdf: " + urdf + "}\n"));
+  return World::Create(InlineScenario("low_pole_" + std::to_string(getpid()),
+                                      "arm: {mount: static, mount_urdf: " + urdf + "}\n" + extra));
+}
+
+TEST(RobotCollisionRoomTest, WristDrivenIntoTheFloorCollides) {
+  const auto world = LowPoleWorld();
   const RobotCollisionChecker checker(*world);
   const Eigen::VectorXd up = Arm(0, -M_PI / 2, 0, -M_PI / 2, 0, 0);
   EXPECT_FALSE(checker.InCollision(up)) << Join(checker.CollidingPairs(up));
@@ -210,6 +214,36 @@ TEST(RobotCollisionRoomTest, ArmStretchedIntoAWallCollides) {
   const Eigen::VectorXd stretched = Arm(0, 0, 0, -M_PI / 2, 0, 0);
   const auto pairs = checker.CollidingPairs(stretched);
   EXPECT_TRUE(Mentions(pairs, "wall")) << Join(pairs);
+}
+
+// InCollision skips pairs whose bounding spheres lie apart before asking Touching (planes
+// excepted); CollidingPairs asks Touching for every pair. On random states of an arm that reaches
+// the floor (a plane) and the walls, with and without a margin, both must agree.
+TEST(RobotCollisionRoomTest, InCollisionIsWhetherAnyPairTouches) {
+  const auto world = LowPoleWorld("room: {walls: true, wall_distance_m: 1.0}\n");
+  const motion::RobotModel& robot = world->robot();
+  for (const double margin_m : {0.0, 0.03}) {
+    RobotCollisionConfig config;
+    config.margin_m = margin_m;
+    const RobotCollisionChecker checker(*world, config);
+    Rng rng(29);
+    int colliding = 0, floor = 0, wall = 0;
+    for (int state = 0; state < 3000; ++state) {
+      Eigen::VectorXd q(robot.num_dofs());
+      for (int i = 0; i < q.size(); ++i)
+        q[i] = rng.Uniform(robot.lower_limit(i), robot.upper_limit(i));
+      const std::vector<std::string> pairs = checker.CollidingPairs(q);
+      ASSERT_EQ(checker.InCollision(q), !pairs.empty())
+          << "state " << state << ", margin " << margin_m << ": " << Join(pairs);
+      colliding += !pairs.empty();
+      floor += Mentions(pairs, "floor");
+      wall += Mentions(pairs, "wall");
+    }
+    EXPECT_GT(colliding, 100) << "margin " << margin_m;
+    EXPECT_GT(floor, 100) << "margin " << margin_m << ": the floor (a plane) was hardly tested";
+    EXPECT_GT(wall, 10) << "margin " << margin_m << ": the walls were hardly tested";
+    EXPECT_LT(colliding, 2900) << "margin " << margin_m << ": nearly every state collides";
+  }
 }
 
 // The box test before the narrowphase only saves time: on random arm states in a walled room,
