@@ -206,6 +206,12 @@ std::vector<int> TrajectoryExecutor::TouchedPlantGeoms(const Eigen::VectorXd& q)
   return touched;
 }
 
+double TrajectoryExecutor::PlantClearance(const Eigen::VectorXd& q) const {
+  impl_->scene.SetJoints(q);
+  std::vector<int> touched;
+  return impl_->Evaluate(&touched);
+}
+
 std::vector<int> TrajectoryExecutor::TouchedLabels(const Eigen::VectorXd& q) const {
   const auto& labels = internal::GeomLabels(impl_->scene.world());
   std::vector<int> out;

@@ -72,6 +72,10 @@ class TrajectoryExecutor {
   std::vector<int> TouchedPlantGeoms(const Eigen::VectorXd& q) const;
   // Labels (sim/labels.h) of those parts, one per touched part, in the same order.
   std::vector<int> TouchedLabels(const Eigen::VectorXd& q) const;
+  // The distance d of the class comment at q: over the moving collision geoms, the least distance
+  // from a geom's bounding sphere to a plant's box (the box around the bounding spheres of the
+  // plant's collision geoms), <= 0 where a sphere reaches into a box; infinite without plants.
+  double PlantClearance(const Eigen::VectorXd& q) const;
 
   // w_j of the class comment, per dof: metres of motion per radian (revolute) or metre
   // (prismatic) of q_j.

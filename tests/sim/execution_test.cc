@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -244,6 +246,65 @@ TEST_F(ExecutionTest, CullingKeepsEveryTouchingPair) {
     EXPECT_EQ(executor.TouchedPlantGeoms(q), expected) << "pan " << pan;
   }
   EXPECT_GT(configurations_in_contact, 10) << "precondition: the sweep reaches into the plants";
+}
+
+// The clearance that sets the playback's step, from every moving robot geom and every plant's
+// box with no culling: min over geoms and plants of sqrt(squaredExteriorDistance) - radius.
+double ClearanceOfEveryPair(const World& world, const Eigen::VectorXd& q) {
+  internal::CollisionScene scene(world);
+  scene.SetJoints(q);
+  const mjModel* m = scene.model();
+  const std::vector<int>& labels = internal::GeomLabels(world);
+  std::map<int, Eigen::AlignedBox3d> plant_boxes;  // by body
+  for (int p = 0; p < m->ngeom; ++p) {
+    const int label = labels[p];
+    if (label != labels::kStem && label != labels::kLeaf && !labels::IsFruit(label)) continue;
+    bool collidable = false;
+    for (const internal::RobotGeom& rg : scene.robot_geoms()) {
+      collidable =
+          collidable || (rg.moving && ((m->geom_contype[rg.geom] & m->geom_conaffinity[p]) ||
+                                       (m->geom_contype[p] & m->geom_conaffinity[rg.geom])));
+    }
+    if (!collidable) continue;
+    const Eigen::Vector3d r = Eigen::Vector3d::Constant(m->geom_rbound[p]);
+    plant_boxes[m->geom_bodyid[p]].extend(scene.GeomCenter(p) - r);
+    plant_boxes[m->geom_bodyid[p]].extend(scene.GeomCenter(p) + r);
+  }
+  double clearance = std::numeric_limits<double>::infinity();
+  for (const internal::RobotGeom& rg : scene.robot_geoms()) {
+    if (!rg.moving) continue;
+    for (const auto& [body, box] : plant_boxes) {
+      clearance =
+          std::min(clearance, std::sqrt(box.squaredExteriorDistance(scene.GeomCenter(rg.geom))) -
+                                  scene.GeomRadius(rg.geom));
+    }
+  }
+  return clearance;
+}
+
+TEST_F(ExecutionTest, PlantClearanceIsTheLeastOverEveryGeomAndPlant) {
+  // Random arm states, near the plants and far from them, among scenario 1's plants and beside
+  // the single plant of the stem world (where the whole arm is often out of every plant's
+  // reach): the culled clearance must be the brute-force one bit for bit (it sets every step of
+  // the playback).
+  for (const World* world : {scenario1_, stem_world_}) {
+    const TrajectoryExecutor executor(*world);
+    const motion::RobotModel& robot = world->robot();
+    Rng rng(37);
+    int near = 0, far = 0;
+    for (int state = 0; state < 400; ++state) {
+      Eigen::VectorXd q(robot.num_dofs());
+      for (int i = 0; i < q.size(); ++i)
+        q[i] = rng.Uniform(robot.lower_limit(i), robot.upper_limit(i));
+      const double expected = ClearanceOfEveryPair(*world, q);
+      ASSERT_EQ(executor.PlantClearance(q), expected)
+          << (world == scenario1_ ? "scenario 1" : "stem world") << ", state " << state;
+      near += expected < 0.005;
+      far += expected > 0.1;
+    }
+    EXPECT_GT(near, 10) << "too few states near the plants";
+    EXPECT_GT(far, 20) << "too few states far from the plants";
+  }
 }
 
 TEST_F(ExecutionTest, EmptyTrajectoryEvaluatesNothing) {
