@@ -33,8 +33,8 @@ struct TrajectoryExecutor::Impl {
     std::vector<Eigen::Vector4d> spheres;
   };
   struct PlantGroup {
-    Eigen::AlignedBox3d box;  // bounds every collision geom's bounding sphere
-    // The geoms in runs of kChunkSize along the box's longest axis.
+    // The geoms in runs of kChunkSize along the longest axis of the box around their spheres
+    // (that box is plant_boxes' entry for the plant).
     std::vector<Chunk> chunks;
   };
   static constexpr size_t kChunkSize = 8;
@@ -45,7 +45,7 @@ struct TrajectoryExecutor::Impl {
   std::vector<int> robot_geoms;
   Eigen::AlignedBox3d all_plants;  // around every plant's box
   std::vector<PlantGroup> plants;
-  BoxSet plant_boxes;                    // plants[i].box, in order
+  BoxSet plant_boxes;  // around each plant's collision geoms' spheres, in plants' order
   mutable Eigen::ArrayXd plant_squared;  // squared distances to them, one per plant
   Eigen::VectorXd lever_arms;
   double max_speed_mps = 0.0;
@@ -68,8 +68,9 @@ struct TrajectoryExecutor::Impl {
       const double radius = scene.GeomRadius(r);
       // Every sphere of a plant or chunk lies in its box, so one the robot geom's sphere does not
       // reach fails Touching's own bounding-sphere test: skipping it changes nothing. The test is
-      // on squared distances with a 1 um slack, far beyond their rounding.
-      const double reach_squared = (radius + 1e-6) * (radius + 1e-6);
+      // on squared distances with the scene's sphere-test slack.
+      constexpr double kSlack = internal::CollisionScene::kSphereTestSlackM;
+      const double reach_squared = (radius + kSlack) * (radius + kSlack);
       // The box around all plants is no farther than any plant's box (per axis, lo - x and
       // x - hi only grow from it to a plant's box, in floating point as well): a geom whose
       // distance to it is out of reach and no less than the gap so far touches nothing and
@@ -85,9 +86,9 @@ struct TrajectoryExecutor::Impl {
             if (chunk.box.squaredExteriorDistance(center) > reach_squared) continue;
             for (size_t j = 0; j < chunk.geoms.size(); ++j) {
               // Touching's own first test, the bounding spheres, on squared distances with the
-              // same 1 um slack: a pair skipped here is one it rejects.
+              // same slack: a pair skipped here is one it rejects.
               const Eigen::Vector4d& sphere = chunk.spheres[j];
-              const double both = radius + sphere[3] + 1e-6;
+              const double both = radius + sphere[3] + kSlack;
               if ((sphere.head<3>() - center).squaredNorm() > both * both) continue;
               // A geom that another robot geom touches at this state is in the set already.
               const int p = chunk.geoms[j];
@@ -175,10 +176,12 @@ TrajectoryExecutor::TrajectoryExecutor(const World& world, const ExecutionConfig
     geoms_of_body[m->geom_bodyid[g]].push_back(g);
   }
   for (auto& [body, geoms] : geoms_of_body) {
+    const Eigen::AlignedBox3d box = bound(geoms).box;
+    impl_->plant_boxes.Add(box);
+    impl_->all_plants.extend(box);
     Impl::PlantGroup plant;
-    plant.box = bound(geoms).box;
     int axis = 0;
-    plant.box.sizes().maxCoeff(&axis);
+    box.sizes().maxCoeff(&axis);
     std::stable_sort(geoms.begin(), geoms.end(), [&](int a, int b) {
       return impl_->scene.GeomCenter(a)[axis] < impl_->scene.GeomCenter(b)[axis];
     });
@@ -187,10 +190,6 @@ TrajectoryExecutor::TrajectoryExecutor(const World& world, const ExecutionConfig
       plant.chunks.push_back(bound(std::vector<int>(geoms.begin() + i, geoms.begin() + end)));
     }
     impl_->plants.push_back(std::move(plant));
-  }
-  for (const Impl::PlantGroup& plant : impl_->plants) {
-    impl_->plant_boxes.Add(plant.box);
-    impl_->all_plants.extend(plant.box);
   }
 }
 

@@ -64,6 +64,10 @@ class CollisionScene {
   // The box test's margin beyond the pair's own: far above the narrowphase's tolerance, so that
   // the test never rules out a pair the narrowphase would call touching.
   static constexpr double kBoxTestSlackM = 1e-3;
+  // Callers that skip a pair before Touching when their bounding spheres (grown by the margin)
+  // lie apart compare squared centre distances with (radii + margin + this)^2: far above the
+  // rounding of either form, so a skipped pair is one Touching's own sphere test rejects.
+  static constexpr double kSphereTestSlackM = 1e-6;
   // Bounding-sphere centre of a geom at the current poses.
   Eigen::Vector3d GeomCenter(int geom) const;
   double GeomRadius(int geom) const;

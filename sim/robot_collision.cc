@@ -225,8 +225,8 @@ struct RobotCollisionChecker::Impl {
     int a, b;  // geom ids
     double margin_m;
     // Beyond this squared distance of their centres, Touching's bounding-sphere test rejects the
-    // pair: (both radii + margin + 1 um)^2, the slack far beyond the rounding of either test.
-    // Infinite for pairs with a plane, which Touching tests otherwise.
+    // pair: (both radii + margin + CollisionScene::kSphereTestSlackM)^2. Infinite for pairs with
+    // a plane, which Touching tests otherwise.
     double reach_squared;
   };
   std::vector<Pair> pairs;
@@ -249,7 +249,8 @@ struct RobotCollisionChecker::Impl {
   void AddPair(int a, int b, double margin_m) {
     const mjModel* m = scene.model();
     const bool plane = m->geom_type[a] == mjGEOM_PLANE || m->geom_type[b] == mjGEOM_PLANE;
-    const double reach = m->geom_rbound[a] + m->geom_rbound[b] + margin_m + 1e-6;
+    const double reach = m->geom_rbound[a] + m->geom_rbound[b] + margin_m +
+                         internal::CollisionScene::kSphereTestSlackM;
     pairs.push_back(
         {a, b, margin_m, plane ? std::numeric_limits<double>::infinity() : reach * reach});
   }
