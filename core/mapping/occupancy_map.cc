@@ -20,6 +20,7 @@
 #include "core/mapping/internal/ray_trace.h"
 #include "core/mapping/internal/roi_index.h"
 #include "core/mapping/internal/roi_octree.h"
+#include "core/mapping/occupied_voxels.h"
 
 namespace nbv::mapping {
 namespace {
@@ -670,13 +671,16 @@ std::vector<CellKey> OccupancyMap::CellKeys(CellState state,
   return keys;
 }
 
+// Defined here, beside the keys' own arithmetic, so that OccupiedCells' loop inlines it.
+Eigen::Vector3i VoxelCellOf(const CellKey& key) {
+  return Eigen::Vector3i(int{key.x} - kKeyCenter, int{key.y} - kKeyCenter, int{key.z} - kKeyCenter);
+}
+
 std::vector<Eigen::Vector3i> OccupancyMap::OccupiedCells() const {
   // Every key's cell centre lies in the map's box, so CellKeys(kOccupied) lists every code.
-  std::vector<Eigen::Vector3i> cells;
-  cells.reserve(impl_->occupied_codes.size());
-  for (const std::uint64_t code : impl_->occupied_codes) {
-    const CellKey k = CellKeyOfCode(code);
-    cells.emplace_back(int{k.x} - kKeyCenter, int{k.y} - kKeyCenter, int{k.z} - kKeyCenter);
+  std::vector<Eigen::Vector3i> cells(impl_->occupied_codes.size());
+  for (size_t i = 0; i < cells.size(); ++i) {
+    cells[i] = VoxelCellOf(CellKeyOfCode(impl_->occupied_codes[i]));
   }
   return cells;
 }

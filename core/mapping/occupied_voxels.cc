@@ -5,8 +5,6 @@
 namespace nbv::mapping {
 namespace {
 
-constexpr int kKeyCenter = 32768;  // OctoMap's tree_max_val at 16 levels
-
 VoxelSet FromKeys(double resolution_m, const std::vector<CellKey>& keys) {
   std::vector<Eigen::Vector3i> cells;
   cells.reserve(keys.size());
@@ -15,10 +13,6 @@ VoxelSet FromKeys(double resolution_m, const std::vector<CellKey>& keys) {
 }
 
 }  // namespace
-
-Eigen::Vector3i VoxelCellOf(const CellKey& key) {
-  return Eigen::Vector3i(int{key.x} - kKeyCenter, int{key.y} - kKeyCenter, int{key.z} - kKeyCenter);
-}
 
 VoxelSet OccupiedVoxels(const OccupancyMap& map) {
   return VoxelSet::FromCells(map.resolution_m(), map.OccupiedCells());
