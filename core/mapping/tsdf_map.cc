@@ -193,6 +193,9 @@ TsdfIntegrationSummary TsdfMap::Integrate(const std::vector<Eigen::Vector3d>& po
   // Consecutive voxels along a ray are mostly in one block: remember the last one.
   Index3 cached_block_index = Index3::Zero();
   Block* cached_block = nullptr;
+  // One ray's walk through its band and the voxels' signed distances (reused from ray to ray).
+  std::vector<Index3> band;
+  std::vector<double> sdfs;
 
   for (const Eigen::Vector3d& p_W : points_W) {
     if (!IsSane(p_W)) {
@@ -239,38 +242,13 @@ TsdfIntegrationSummary TsdfMap::Integrate(const std::vector<Eigen::Vector3d>& po
       t_delta[k] = 1.0 / std::abs(delta_v[k]);
     }
 
+    // The walk first, then the updates: the walk's branches (which axis steps next) no longer
+    // wait on each voxel's square root, and the voxels' distances and averages, independent of
+    // one another, overlap. The same voxels are updated in the same order with the same
+    // arithmetic, so the map is the same bit for bit.
+    band.clear();
     while (true) {
-      // Update the current voxel.
-      const Eigen::Vector3d center_W = (voxel.cast<double>().array() + 0.5).matrix() * voxel_size;
-      const double sdf = range - (center_W - origin_W).norm();
-      if (std::abs(sdf) <= truncation) {
-        double weight = 1.0;
-        if (dropoff && sdf < -voxel_size) {
-          weight *= (truncation + sdf) / (truncation - voxel_size);
-        }
-        if (weight > 0.0) {
-          const Index3 block_index = BlockIndexOf(voxel);
-          if (cached_block == nullptr || block_index != cached_block_index) {
-            auto [it, inserted] = blocks_.try_emplace(block_index);
-            if (inserted) {
-              it->second = std::make_unique<Block>(n);
-              ++summary.num_blocks_allocated;
-            }
-            cached_block_index = block_index;
-            cached_block = it->second.get();
-          }
-          const RowIndex at = RowInBlock(voxel, block_index);
-          TsdfVoxel& v = cached_block->MutableVoxel(at.row, at.x);
-          const double old_weight = v.weight;
-          if (old_weight == 0.0) ++num_observed_voxels_;
-          const double new_distance =
-              (old_weight * v.distance_m + weight * sdf) / (old_weight + weight);
-          v.distance_m = static_cast<float>(std::clamp(new_distance, -truncation, truncation));
-          v.weight = std::min(static_cast<float>(old_weight + weight), max_weight);
-          ++summary.num_voxel_updates;
-        }
-      }
-
+      band.push_back(voxel);
       // Step to the next voxel across the nearest boundary among the axes with steps left.
       int axis = -1;
       for (int k = 0; k < 3; ++k) {
@@ -280,6 +258,39 @@ TsdfIntegrationSummary TsdfMap::Integrate(const std::vector<Eigen::Vector3d>& po
       voxel[axis] += step[axis];
       t_max[axis] += t_delta[axis];
       --remaining[axis];
+    }
+    sdfs.resize(band.size());
+    for (size_t i = 0; i < band.size(); ++i) {
+      const Eigen::Vector3d center_W = (band[i].cast<double>().array() + 0.5).matrix() * voxel_size;
+      sdfs[i] = range - (center_W - origin_W).norm();
+    }
+    for (size_t i = 0; i < band.size(); ++i) {
+      const double sdf = sdfs[i];
+      if (!(std::abs(sdf) <= truncation)) continue;
+      double weight = 1.0;
+      if (dropoff && sdf < -voxel_size) {
+        weight *= (truncation + sdf) / (truncation - voxel_size);
+      }
+      if (!(weight > 0.0)) continue;
+      const Index3 block_index = BlockIndexOf(band[i]);
+      if (cached_block == nullptr || block_index != cached_block_index) {
+        auto [it, inserted] = blocks_.try_emplace(block_index);
+        if (inserted) {
+          it->second = std::make_unique<Block>(n);
+          ++summary.num_blocks_allocated;
+        }
+        cached_block_index = block_index;
+        cached_block = it->second.get();
+      }
+      const RowIndex at = RowInBlock(band[i], block_index);
+      TsdfVoxel& v = cached_block->MutableVoxel(at.row, at.x);
+      const double old_weight = v.weight;
+      if (old_weight == 0.0) ++num_observed_voxels_;
+      const double new_distance =
+          (old_weight * v.distance_m + weight * sdf) / (old_weight + weight);
+      v.distance_m = static_cast<float>(std::clamp(new_distance, -truncation, truncation));
+      v.weight = std::min(static_cast<float>(old_weight + weight), max_weight);
+      ++summary.num_voxel_updates;
     }
   }
   return summary;
