@@ -1,6 +1,7 @@
 #include "sim/sensor_noise.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -72,15 +73,31 @@ namespace {
 
 // z <- z + N(0, sigma(z)) on every valid pixel, invalid ones set to 0; one draw per valid pixel,
 // in pixel order.
+// The draws are taken kNormalBlock at a time (Rng::NormalParts, the same numbers as one
+// Rng::Normal per pixel).
 template <typename Sigma>
 void AddNormalDepthNoise(Rng& rng, DepthImage* depth, Sigma&& sigma) {
-  for (float& z : depth->values()) {
-    if (!IsValidDepth(z)) {
-      z = 0.0f;
-      continue;
+  constexpr size_t kNormalBlock = 1024;
+  std::array<double, kNormalBlock> a, b;
+  float* z = depth->data();
+  const size_t size = depth->values().size();
+  for (size_t begin = 0; begin < size;) {
+    // The next pixels up to kNormalBlock valid ones: one draw each.
+    size_t end = begin;
+    size_t draws = 0;
+    for (; end < size && draws < kNormalBlock; ++end) draws += IsValidDepth(z[end]) ? 1 : 0;
+    rng.NormalParts(draws, a.data(), b.data());
+    size_t k = 0;
+    for (size_t i = begin; i < end; ++i) {
+      if (!IsValidDepth(z[i])) {
+        z[i] = 0.0f;
+        continue;
+      }
+      const double z0 = z[i];
+      z[i] = ToDepth(z0 + (0.0 + sigma(z0) * a[k] * b[k]));
+      ++k;
     }
-    const double z0 = z;
-    z = ToDepth(z0 + rng.Normal(0.0, sigma(z0)));
+    begin = end;
   }
 }
 

@@ -18,6 +18,25 @@ std::uint64_t SplitMix64(std::uint64_t* state) {
 
 std::uint64_t RotateLeft(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
+// One xoshiro256** step of the state s.
+inline std::uint64_t Step(std::uint64_t* s) {
+  const std::uint64_t result = RotateLeft(s[1] * 5, 7) * 9;
+  const std::uint64_t t = s[1] << 17;
+  s[2] ^= s[0];
+  s[3] ^= s[1];
+  s[1] ^= s[2];
+  s[0] ^= s[3];
+  s[2] ^= t;
+  s[3] = RotateLeft(s[3], 45);
+  return result;
+}
+
+// Uniform in [0, 1) and in [lo, hi) from the state s.
+inline double UnitFrom(std::uint64_t* s) { return static_cast<double>(Step(s) >> 11) * 0x1.0p-53; }
+inline double UniformFrom(std::uint64_t* s, double lo, double hi) {
+  return lo + (hi - lo) * UnitFrom(s);
+}
+
 }  // namespace
 
 std::uint64_t StableHash(std::string_view text) {
@@ -48,21 +67,11 @@ Rng::Rng(std::uint64_t seed) {
   for (auto& s : s_) s = SplitMix64(&state);
 }
 
-std::uint64_t Rng::NextU64() {
-  const std::uint64_t result = RotateLeft(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = RotateLeft(s_[3], 45);
-  return result;
-}
+std::uint64_t Rng::NextU64() { return Step(s_); }
 
-double Rng::Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
+double Rng::Uniform() { return UnitFrom(s_); }
 
-double Rng::Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
+double Rng::Uniform(double lo, double hi) { return UniformFrom(s_, lo, hi); }
 
 std::uint64_t Rng::UniformIndex(std::uint64_t n) {
   NBV_CHECK(n > 0);
@@ -87,6 +96,53 @@ double Rng::Normal(double mean, double stddev) {
   spare_normal_ = v * factor;
   has_spare_normal_ = true;
   return mean + stddev * u * factor;
+}
+
+void Rng::NormalParts(size_t n, double* a, double* b) {
+  size_t i = 0;
+  if (n > 0 && has_spare_normal_) {
+    // Normal() returns mean + stddev * spare; times 1.0 is exact.
+    has_spare_normal_ = false;
+    a[0] = spare_normal_;
+    b[0] = 1.0;
+    i = 1;
+  }
+  // The accepted pairs in order: u into a, v into the next a (or v_last for a pair whose second
+  // draw is left spare), s into b for now.
+  // The state in locals for the loop: the stores into a and b would otherwise keep it in memory.
+  const size_t first_pair = i;
+  double v_last = 0.0;
+  std::uint64_t state[4] = {s_[0], s_[1], s_[2], s_[3]};
+  for (; i < n; i += 2) {
+    double u, v, s;
+    do {
+      u = UniformFrom(state, -1.0, 1.0);
+      v = UniformFrom(state, -1.0, 1.0);
+      s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    a[i] = u;
+    b[i] = s;
+    if (i + 1 < n) {
+      a[i + 1] = v;
+    } else {
+      v_last = v;
+    }
+  }
+  for (int k = 0; k < 4; ++k) s_[k] = state[k];
+  // The first draw of a pair is mean + stddev * u * factor, the second mean + stddev * (v *
+  // factor), which is what Normal() returns from its spare.
+  for (size_t j = first_pair; j < n; j += 2) {
+    const double s = b[j];
+    const double factor = std::sqrt(-2.0 * std::log(s) / s);
+    b[j] = factor;
+    if (j + 1 < n) {
+      a[j + 1] = a[j + 1] * factor;
+      b[j + 1] = 1.0;
+    } else {
+      spare_normal_ = v_last * factor;
+      has_spare_normal_ = true;
+    }
+  }
 }
 
 bool Rng::Bernoulli(double p) { return Uniform() < p; }

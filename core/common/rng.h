@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -33,6 +34,12 @@ class Rng {
   std::uint64_t UniformIndex(std::uint64_t n);
   // Standard normal (Marsaglia polar method), then scaled.
   double Normal(double mean = 0.0, double stddev = 1.0);
+  // The next n draws of Normal() at once, for callers that draw many: whatever mean and stddev
+  // each call would be given, the i-th of the next n calls of Normal(mean, stddev) would return
+  // mean + stddev * a[i] * b[i] (evaluated left to right) bit for bit, and the generator is left
+  // as those n calls leave it. The polar method's logarithms run in a loop of their own, not one
+  // per call behind its rejection branch.
+  void NormalParts(size_t n, double* a, double* b);
   // True with probability p.
   bool Bernoulli(double p);
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 namespace nbv {
@@ -47,6 +48,30 @@ TEST(RngTest, NormalHasRequestedMeanAndDeviation) {
   const double sd = std::sqrt(sum2 / n - mean * mean);
   EXPECT_NEAR(mean, 2.0, 0.01);
   EXPECT_NEAR(sd, 0.5, 0.01);
+}
+
+// Blocks of odd and even sizes (and of none), so that blocks begin and end with a spare draw
+// pending; each draw's mean and deviation differ, and a Normal() and a Uniform() after each block
+// check that the generator is left as the calls would leave it.
+TEST(RngTest, NormalPartsAreTheNextNormalCallsBitForBit) {
+  Rng batched(11), sequential(11);
+  int draws = 0;
+  for (const size_t n : {1, 0, 2, 3, 7, 1, 1, 64, 5, 1000, 1, 0, 4, 9}) {
+    std::vector<double> a(n), b(n);
+    batched.NormalParts(n, a.data(), b.data());
+    for (size_t i = 0; i < n; ++i, ++draws) {
+      const double mean = 0.25 * static_cast<double>(draws % 5) - 0.5;
+      const double stddev = 0.001 + 0.3 * static_cast<double>(draws % 7);
+      const double expected = sequential.Normal(mean, stddev);
+      const double got = mean + stddev * a[i] * b[i];
+      ASSERT_EQ(std::memcmp(&expected, &got, sizeof(double)), 0)
+          << "draw " << draws << " (block of " << n << ", position " << i << "): " << got
+          << " != Normal()'s " << expected;
+    }
+    ASSERT_EQ(batched.Normal(1.0, 2.0), sequential.Normal(1.0, 2.0))
+        << "the draw after the block of " << n;
+    ASSERT_EQ(batched.Uniform(), sequential.Uniform()) << "the uniform after the block of " << n;
+  }
 }
 
 TEST(RngTest, UniformIndexCoversRangeEvenly) {
