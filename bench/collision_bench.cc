@@ -131,6 +131,48 @@ BENCHMARK_CAPTURE(BM_ExecuteTrajectory, scenario1, "scenarios/scenario1.yaml")
 BENCHMARK_CAPTURE(BM_ExecuteTrajectory, scenario3, "scenarios/scenario3.yaml")
     ->Unit(benchmark::kMillisecond);
 
+// Through the canopy: of 64 seeded random views (the arm's joints within 1.2 rad of home, any
+// gantry position), the home -> view -> home trajectory with the most contact events.
+// BM_ExecuteTrajectory's path touches no plant; here the arm's geoms reach leaves and stems, so the
+// narrowphase of touching pairs (MuJoCo's penetration depth) is part of what is timed, as in a
+// trial that pushes into the plants.
+void BM_ExecuteTrajectoryThroughCanopy(benchmark::State& state, const std::string& scenario_file) {
+  const nbv::sim::World& world = Get(scenario_file);
+  const nbv::sim::TrajectoryExecutor executor(world);
+  const auto& robot = world.robot();
+  const Eigen::VectorXd home = world.HomeJoints();
+  nbv::motion::MotionLimits limits{Eigen::VectorXd(robot.num_dofs()),
+                                   Eigen::VectorXd(robot.num_dofs())};
+  for (int j = 0; j < robot.num_dofs(); ++j) {
+    limits.velocity[j] = robot.velocity_limit(j);
+    limits.acceleration[j] = M_PI;
+  }
+  nbv::Rng rng(3);
+  nbv::motion::Trajectory trajectory;
+  int most = -1;
+  for (int k = 0; k < 64; ++k) {
+    Eigen::VectorXd view = home;
+    for (int j = 0; j < robot.num_dofs(); ++j) {
+      view[j] = j < robot.num_dofs() - 6 ? rng.Uniform(robot.lower_limit(j), robot.upper_limit(j))
+                                         : std::clamp(home[j] + rng.Uniform(-1.2, 1.2),
+                                                      robot.lower_limit(j), robot.upper_limit(j));
+    }
+    auto candidate = nbv::motion::Trajectory::FromPath({home, view, home}, limits);
+    const int events = executor.Execute(candidate).contact_events;
+    if (events > most) {
+      most = events;
+      trajectory = std::move(candidate);
+    }
+  }
+  nbv::sim::ExecutionResult result;
+  for (auto _ : state) result = executor.Execute(trajectory);
+  state.counters["samples"] = result.samples;
+  state.counters["contacts"] = result.contact_events;
+  state.counters["duration_s"] = result.duration_s;
+}
+BENCHMARK_CAPTURE(BM_ExecuteTrajectoryThroughCanopy, scenario3, "scenarios/scenario3.yaml")
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();
