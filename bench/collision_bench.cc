@@ -105,6 +105,27 @@ BENCHMARK_CAPTURE(BM_ValidityCheck, scenario3, "scenarios/scenario3.yaml")
     ->Arg(1)
     ->Unit(benchmark::kMicrosecond);
 
+// The robot's velocity limits and pi rad/s^2 (or m/s^2) of acceleration for every dof.
+nbv::motion::MotionLimits PlaybackLimits(const nbv::motion::RobotModel& robot) {
+  nbv::motion::MotionLimits limits{Eigen::VectorXd(robot.num_dofs()),
+                                   Eigen::VectorXd(robot.num_dofs())};
+  for (int j = 0; j < robot.num_dofs(); ++j) {
+    limits.velocity[j] = robot.velocity_limit(j);
+    limits.acceleration[j] = M_PI;
+  }
+  return limits;
+}
+
+// Times the playback of `trajectory`, with its samples, contact events and duration as counters.
+void TimePlayback(benchmark::State& state, const nbv::sim::TrajectoryExecutor& executor,
+                  const nbv::motion::Trajectory& trajectory) {
+  nbv::sim::ExecutionResult result;
+  for (auto _ : state) result = executor.Execute(trajectory);
+  state.counters["samples"] = result.samples;
+  state.counters["contacts"] = result.contact_events;
+  state.counters["duration_s"] = result.duration_s;
+}
+
 // Home to a view among the plants and back: every joint of the arm moves.
 void BM_ExecuteTrajectory(benchmark::State& state, const std::string& scenario_file) {
   const nbv::sim::World& world = Get(scenario_file);
@@ -113,18 +134,8 @@ void BM_ExecuteTrajectory(benchmark::State& state, const std::string& scenario_f
   Eigen::VectorXd view = home;
   view.tail<6>() += Eigen::Matrix<double, 6, 1>(1.2, 0.5, 0.6, -0.4, 0.8, 1.0);
   const auto& robot = world.robot();
-  nbv::motion::MotionLimits limits{Eigen::VectorXd(robot.num_dofs()),
-                                   Eigen::VectorXd(robot.num_dofs())};
-  for (int j = 0; j < robot.num_dofs(); ++j) {
-    limits.velocity[j] = robot.velocity_limit(j);
-    limits.acceleration[j] = M_PI;
-  }
-  const auto trajectory = nbv::motion::Trajectory::FromPath({home, view, home}, limits);
-  nbv::sim::ExecutionResult result;
-  for (auto _ : state) result = executor.Execute(trajectory);
-  state.counters["samples"] = result.samples;
-  state.counters["contacts"] = result.contact_events;
-  state.counters["duration_s"] = result.duration_s;
+  const nbv::motion::MotionLimits limits = PlaybackLimits(robot);
+  TimePlayback(state, executor, nbv::motion::Trajectory::FromPath({home, view, home}, limits));
 }
 BENCHMARK_CAPTURE(BM_ExecuteTrajectory, scenario1, "scenarios/scenario1.yaml")
     ->Unit(benchmark::kMillisecond);
@@ -141,12 +152,7 @@ void BM_ExecuteTrajectoryThroughCanopy(benchmark::State& state, const std::strin
   const nbv::sim::TrajectoryExecutor executor(world);
   const auto& robot = world.robot();
   const Eigen::VectorXd home = world.HomeJoints();
-  nbv::motion::MotionLimits limits{Eigen::VectorXd(robot.num_dofs()),
-                                   Eigen::VectorXd(robot.num_dofs())};
-  for (int j = 0; j < robot.num_dofs(); ++j) {
-    limits.velocity[j] = robot.velocity_limit(j);
-    limits.acceleration[j] = M_PI;
-  }
+  const nbv::motion::MotionLimits limits = PlaybackLimits(robot);
   nbv::Rng rng(3);
   nbv::motion::Trajectory trajectory;
   int most = -1;
@@ -164,11 +170,7 @@ void BM_ExecuteTrajectoryThroughCanopy(benchmark::State& state, const std::strin
       trajectory = std::move(candidate);
     }
   }
-  nbv::sim::ExecutionResult result;
-  for (auto _ : state) result = executor.Execute(trajectory);
-  state.counters["samples"] = result.samples;
-  state.counters["contacts"] = result.contact_events;
-  state.counters["duration_s"] = result.duration_s;
+  TimePlayback(state, executor, trajectory);
 }
 BENCHMARK_CAPTURE(BM_ExecuteTrajectoryThroughCanopy, scenario3, "scenarios/scenario3.yaml")
     ->Unit(benchmark::kMillisecond);
