@@ -267,24 +267,31 @@ TEST(TsdfMapBlockTest, SphereAcrossTheOriginUsesNegativeBlocks) {
   EXPECT_GT(outside->distance_m, 0.0f);
 }
 
+// Small blocks put many block faces through the band (5); blocks wider than 64 voxels (66, 128)
+// put the sphere across a block face at other places than the default's.
 TEST(TsdfMapBlockTest, BlockSizeDoesNotChangeTheMap) {
-  TsdfConfig small_blocks;
-  small_blocks.block_size_voxels = 5;  // many block faces cut through the band
   const std::vector<Eigen::Vector3d> origins_W = OriginsAround(kCenter_W);
-  const TsdfMap big = SphereMap(kCenter_W, origins_W);
-  const TsdfMap small = SphereMap(kCenter_W, origins_W, small_blocks);
-  EXPECT_GT(small.NumBlocks(), 50u);
-  EXPECT_EQ(small.NumObservedVoxels(), big.NumObservedVoxels());
+  const TsdfMap reference = SphereMap(kCenter_W, origins_W);
   const auto sorted = [](std::vector<Eigen::Vector3d> points) {
     std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) {
       return std::tie(a.x(), a.y(), a.z()) < std::tie(b.x(), b.y(), b.z());
     });
     return points;
   };
-  const std::vector<Eigen::Vector3d> a = sorted(big.ExtractSurface().points);
-  const std::vector<Eigen::Vector3d> b = sorted(small.ExtractSurface().points);
-  ASSERT_EQ(a.size(), b.size()) << "zero crossings across block faces were lost or doubled";
-  EXPECT_TRUE(a == b) << "the same voxels must give the same surface whatever the block size";
+  const std::vector<Eigen::Vector3d> a = sorted(reference.ExtractSurface().points);
+  for (const int size : {5, 66, 128}) {
+    SCOPED_TRACE("block_size_voxels " + std::to_string(size));
+    TsdfConfig config;
+    config.block_size_voxels = size;
+    const TsdfMap map = SphereMap(kCenter_W, origins_W, config);
+    if (size == 5) {
+      EXPECT_GT(map.NumBlocks(), 50u);
+    }
+    EXPECT_EQ(map.NumObservedVoxels(), reference.NumObservedVoxels());
+    const std::vector<Eigen::Vector3d> b = sorted(map.ExtractSurface().points);
+    ASSERT_EQ(a.size(), b.size()) << "zero crossings across block faces were lost or doubled";
+    EXPECT_TRUE(a == b) << "the same voxels must give the same surface whatever the block size";
+  }
 }
 
 TEST(TsdfMapBlockTest, BlocksAreAllocatedOnFirstTouchAndCounted) {
