@@ -23,6 +23,7 @@ namespace nbv::sim {
 namespace {
 
 using testing::InlineScenario;
+using testing::RandomJoints;
 using testing::RepoPath;
 
 Eigen::VectorXd Arm(double q1, double q2, double q3, double q4, double q5, double q6) {
@@ -293,9 +294,7 @@ TEST_F(ExecutionTest, PlantClearanceIsTheLeastOverEveryGeomAndPlant) {
     Rng rng(37);
     int near = 0, far = 0;
     for (int state = 0; state < 400; ++state) {
-      Eigen::VectorXd q(robot.num_dofs());
-      for (int i = 0; i < q.size(); ++i)
-        q[i] = rng.Uniform(robot.lower_limit(i), robot.upper_limit(i));
+      const Eigen::VectorXd q = RandomJoints(robot, rng);
       const double expected = ClearanceOfEveryPair(*world, q);
       ASSERT_EQ(executor.PlantClearance(q), expected)
           << (world == scenario1_ ? "scenario 1" : "stem world") << ", state " << state;

@@ -26,6 +26,7 @@ namespace {
 
 using testing::BareStaticScenario;
 using testing::InlineScenario;
+using testing::RandomJoints;
 using testing::RepoPath;
 
 std::string Join(const std::vector<std::string>& pairs) {
@@ -95,10 +96,7 @@ TEST_F(StaticArmCollisionTest, GivenLinkPosesGiveTheSameAnswerAsTheJoints) {
   Rng rng(3);
   int num_colliding = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    Eigen::VectorXd q(robot.num_dofs());
-    for (int i = 0; i < robot.num_dofs(); ++i) {
-      q[i] = rng.Uniform(robot.lower_limit(i), robot.upper_limit(i));
-    }
+    const Eigen::VectorXd q = RandomJoints(robot, rng);
     const bool expected = checker_->InCollision(q);
     ASSERT_EQ(checker_->InCollisionAt(q, robot.LinkPoses(q)), expected) << q.transpose();
     num_colliding += expected ? 1 : 0;
@@ -229,9 +227,7 @@ TEST(RobotCollisionRoomTest, InCollisionIsWhetherAnyPairTouches) {
     Rng rng(29);
     int colliding = 0, floor = 0, wall = 0;
     for (int state = 0; state < 3000; ++state) {
-      Eigen::VectorXd q(robot.num_dofs());
-      for (int i = 0; i < q.size(); ++i)
-        q[i] = rng.Uniform(robot.lower_limit(i), robot.upper_limit(i));
+      const Eigen::VectorXd q = RandomJoints(robot, rng);
       const std::vector<std::string> pairs = checker.CollidingPairs(q);
       ASSERT_EQ(checker.InCollision(q), !pairs.empty())
           << "state " << state << ", margin " << margin_m << ": " << Join(pairs);
@@ -264,9 +260,7 @@ TEST(CollisionSceneTest, BoxTestKeepsTheNarrowphasesAnswerForEveryPair) {
   Rng rng(17);
   int ruled_out = 0, touching = 0, apart = 0;
   for (int state = 0; state < 400; ++state) {
-    Eigen::VectorXd q(robot.num_dofs());
-    for (int i = 0; i < q.size(); ++i)
-      q[i] = rng.Uniform(robot.lower_limit(i), robot.upper_limit(i));
+    const Eigen::VectorXd q = RandomJoints(robot, rng);
     scene.SetJoints(q);
     for (const auto& rg : scene.robot_geoms()) {
       if (!rg.moving) continue;
@@ -299,9 +293,7 @@ TEST(CollisionSceneTest, PosesEveryMovingGeomAsItsLinkPoseTimesItsOffset) {
   Rng rng(23);
   int checked = 0;
   for (int state = 0; state < 50; ++state) {
-    Eigen::VectorXd q(robot.num_dofs());
-    for (int i = 0; i < q.size(); ++i)
-      q[i] = rng.Uniform(robot.lower_limit(i), robot.upper_limit(i));
+    const Eigen::VectorXd q = RandomJoints(robot, rng);
     const std::vector<Pose> T_W_L = robot.LinkPoses(q);
     if (state % 2 == 0) {
       scene.SetJoints(q);

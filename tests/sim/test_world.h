@@ -10,9 +10,22 @@
 #include <fstream>
 #include <string>
 
+#include <Eigen/Core>
+
+#include "core/common/rng.h"
+#include "core/motion/robot_model.h"
 #include "sim/scenario.h"
 
 namespace nbv::sim::testing {
+
+// A state drawn uniformly within the robot's joint limits, one draw per dof in order.
+inline Eigen::VectorXd RandomJoints(const motion::RobotModel& robot, Rng& rng) {
+  Eigen::VectorXd q(robot.num_dofs());
+  for (int i = 0; i < robot.num_dofs(); ++i) {
+    q[i] = rng.Uniform(robot.lower_limit(i), robot.upper_limit(i));
+  }
+  return q;
+}
 
 inline std::string RepoPath(const std::string& relative) {
   return std::string(NBV_SOURCE_DIR) + "/" + relative;
