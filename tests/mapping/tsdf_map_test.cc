@@ -360,6 +360,25 @@ TEST(TsdfMapIntegrationTest, DistancesAreTruncated) {
   EXPECT_EQ(map.NumObservedVoxels(), 7u) << "the band is 7 voxels along an axis-aligned ray";
 }
 
+// A ray whose band ends inside a voxel that is still in it: range 402.5 mm, so the band ends at
+// 416.5 mm, in the voxel centred 416 mm ahead (distance -13.5 mm, drop-off weight
+// (14 - 13.5) / (14 - 4) = 0.05), and the voxel centred 388 mm ahead (+14.5 mm) is outside it.
+TEST(TsdfMapIntegrationTest, TheVoxelHoldingTheBandsFarEndIsUpdated) {
+  TsdfMap map;
+  const TsdfIntegrationSummary summary =
+      map.Integrate({AxisPoint(0.4025)}, CameraAt(kAxisOrigin_W));
+  EXPECT_EQ(summary.num_voxel_updates, 7u) << "the voxels centred 392 to 416 mm ahead";
+  EXPECT_EQ(map.NumObservedVoxels(), 7u);
+  const auto last = map.Voxel(AxisPoint(0.416));
+  ASSERT_TRUE(last.has_value()) << "the band's last voxel was not updated";
+  EXPECT_NEAR(last->distance_m, -0.0135, 1e-6);
+  EXPECT_NEAR(last->weight, 0.05f, 1e-6);
+  const auto first = map.Voxel(AxisPoint(0.392));
+  ASSERT_TRUE(first.has_value());
+  EXPECT_NEAR(first->distance_m, 0.0105, 1e-6);
+  EXPECT_FALSE(map.Voxel(AxisPoint(0.388)).has_value()) << "14.5 mm in front: outside the band";
+}
+
 TEST(TsdfMapIntegrationTest, WeightDropsOffBehindTheSurface) {
   TsdfMap map;
   map.Integrate({AxisPoint(0.4)}, CameraAt(kAxisOrigin_W));
