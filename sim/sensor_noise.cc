@@ -72,9 +72,8 @@ void ApplyProjectorShadow(const ShadowingConfig& config, const Intrinsics& camer
 namespace {
 
 // z <- z + N(0, sigma(z)) on every valid pixel, invalid ones set to 0; one draw per valid pixel,
-// in pixel order.
-// The draws are taken kNormalBlock at a time (Rng::NormalParts, the same numbers as one
-// Rng::Normal per pixel).
+// in pixel order, taken kNormalBlock at a time (Rng::NormalParts: the numbers of one Rng::Normal
+// per pixel).
 template <typename Sigma>
 void AddNormalDepthNoise(Rng& rng, DepthImage* depth, Sigma&& sigma) {
   constexpr size_t kNormalBlock = 1024;

@@ -81,21 +81,11 @@ std::uint64_t Rng::UniformIndex(std::uint64_t n) {
   return x % n;
 }
 
+// The polar method lives in NormalParts; one draw is a block of one.
 double Rng::Normal(double mean, double stddev) {
-  if (has_spare_normal_) {
-    has_spare_normal_ = false;
-    return mean + stddev * spare_normal_;
-  }
-  double u, v, s;
-  do {
-    u = Uniform(-1.0, 1.0);
-    v = Uniform(-1.0, 1.0);
-    s = u * u + v * v;
-  } while (s >= 1.0 || s == 0.0);
-  const double factor = std::sqrt(-2.0 * std::log(s) / s);
-  spare_normal_ = v * factor;
-  has_spare_normal_ = true;
-  return mean + stddev * u * factor;
+  double a, b;
+  NormalParts(1, &a, &b);
+  return mean + stddev * a * b;
 }
 
 void Rng::NormalParts(size_t n, double* a, double* b) {
@@ -107,9 +97,9 @@ void Rng::NormalParts(size_t n, double* a, double* b) {
     b[0] = 1.0;
     i = 1;
   }
-  // The accepted pairs in order: u into a, v into the next a (or v_last for a pair whose second
-  // draw is left spare), s into b for now.
-  // The state in locals for the loop: the stores into a and b would otherwise keep it in memory.
+  // Marsaglia's polar method. The accepted pairs in order: u into a, v into the next a (or v_last
+  // for a pair whose second draw is left spare), s into b for now. The generator's state is in
+  // locals for the loop: the stores into a and b would otherwise keep it in memory.
   const size_t first_pair = i;
   double v_last = 0.0;
   std::uint64_t state[4] = {s_[0], s_[1], s_[2], s_[3]};

@@ -37,8 +37,8 @@ class Rng {
   // The next n draws of Normal() at once, for callers that draw many: whatever mean and stddev
   // each call would be given, the i-th of the next n calls of Normal(mean, stddev) would return
   // mean + stddev * a[i] * b[i] (evaluated left to right) bit for bit, and the generator is left
-  // as those n calls leave it. The polar method's logarithms run in a loop of their own, not one
-  // per call behind its rejection branch.
+  // as those n calls leave it (the second draw of a pair is kept for the next call). The polar
+  // method's logarithms run in a loop of their own, not one per call behind its rejection branch.
   void NormalParts(size_t n, double* a, double* b);
   // True with probability p.
   bool Bernoulli(double p);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -137,6 +138,27 @@ TEST(RngGoldenTest, NormalMatchesGoldenValues) {
   EXPECT_EQ(rng.Normal(), -0x1.73d2feb0fb377p-1) << "draw 0: the polar method changed";
   EXPECT_EQ(rng.Normal(), -0x1.b088028693f9cp-3) << "draw 1: the spare of draw 0";
   EXPECT_EQ(rng.Normal(), 0x1.c5e21f7812a4cp-3) << "draw 2";
+}
+
+// With a mean and a deviation other than 0 and 1 the order of the products shows: the first of a
+// pair is mean + (stddev * u) * factor, its spare mean + stddev * (v * factor). The first four
+// draws, and an FNV-1a hash of the bits of the first 1000 (a changed product order changes some of
+// them, though not necessarily the first four).
+TEST(RngGoldenTest, ScaledNormalMatchesGoldenValues) {
+  Rng rng(42);
+  EXPECT_EQ(rng.Normal(0.25, 0.3), 0x1.073e6cae7d5c4p-5) << "draw 0";
+  EXPECT_EQ(rng.Normal(0.25, 0.3), 0x1.7e3d98d7a0684p-3) << "draw 1: the spare of draw 0";
+  EXPECT_EQ(rng.Normal(0.25, 0.3), 0x1.44151e5202cbep-2) << "draw 2";
+  EXPECT_EQ(rng.Normal(0.25, 0.3), 0x1.a098703a9fc97p-2) << "draw 3: the spare of draw 2";
+  Rng again(42);
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (int i = 0; i < 1000; ++i) {
+    const double x = again.Normal(0.25, 0.3);
+    std::uint64_t bits;
+    std::memcpy(&bits, &x, sizeof(bits));
+    hash = (hash ^ bits) * 0x100000001b3ULL;
+  }
+  EXPECT_EQ(hash, 0x03df3b30993c39c4ULL) << "the first 1000 draws changed";
 }
 
 TEST(RngGoldenTest, StableHashMatchesGoldenValues) {
