@@ -7,6 +7,8 @@
 #include <regex>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/common/error.h"
 #include "tests/harness/test_files.h"
@@ -76,6 +78,29 @@ TEST(ExperimentTest, ImprovementsIsThePaperProtocolWithOnlyTheSwitchesChanged) {
       "reconstruction.completion.fit.priors_per_point=false"};
   EXPECT_EQ(improved.trials[0].overrides, expected)
       << "docs/defaults.md lists these as the improvements";
+}
+
+// Each speed experiment is the paper protocol with exactly one speed switch changed, so that its
+// effect can be read trial by trial beside results/paper.
+TEST(ExperimentTest, EachSpeedExperimentIsThePaperProtocolWithOneSwitchChanged) {
+  const Manifest paper = ExpandExperiment(Repo("experiments/paper.yaml"));
+  const std::vector<std::pair<std::string, std::string>> speed = {
+      {"speed_clamped_steps", "reconstruction.completion.fit.projected_line_search=false"},
+      {"speed_fit_subset", "reconstruction.completion.max_fit_points=500"},
+      {"speed_reuse_fits", "reconstruction.completion.reuse_unchanged_fits=true"}};
+  for (const auto& [name, override_line] : speed) {
+    const Manifest m = ExpandExperiment(Repo("experiments/" + name + ".yaml"));
+    EXPECT_EQ(m.experiment, name);
+    ASSERT_EQ(m.trials.size(), paper.trials.size()) << name;
+    for (size_t i = 0; i < paper.trials.size(); ++i) {
+      EXPECT_EQ(m.trials[i].id, paper.trials[i].id) << name << ": the same trials, side by side";
+      EXPECT_EQ(m.trials[i].budget_s, paper.trials[i].budget_s) << name;
+      EXPECT_NE(m.trials[i].config_hash, paper.trials[i].config_hash)
+          << name << ", " << m.trials[i].id << ": the switch must change the resolved config";
+      EXPECT_EQ(m.trials[i].overrides, std::vector<std::string>{override_line})
+          << name << ": one switch, named in docs/defaults.md";
+    }
+  }
 }
 
 TEST(ExperimentTest, HashChangesWithAConfigValueAndTheSeedButNotWithADefaultSpelledOut) {
