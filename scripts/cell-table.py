@@ -2,8 +2,12 @@
 """Mean ± standard error per cell (scenario x planner) over the seeds of one or more runner
 outputs, side by side: one Markdown table per metric, one column per experiment.
 
-usage: cell-table.py [--label NAME=DIR]... DIR...
+usage: cell-table.py [--paired] [--label NAME=DIR]... DIR...
   e.g. cell-table.py --label paper=results/paper --label improvements=results/improvements
+
+--paired: the first experiment is the reference, and each other column is the mean ± SE of the
+trial-by-trial differences (other minus reference) over the trials both have by id (the same
+scenario, planner and seed), with the number of pairs and of pairs whose value is the same.
 
 Reads DIR/trials/*/summary.json. SE is the sample standard deviation over sqrt(n); n is the
 number of trials with status ok in the cell (failed trials are counted and listed, not averaged).
@@ -58,12 +62,33 @@ def load(directory):
     return cells, failed
 
 
+def paired_cell(reference, other, get, scale, spec):
+    """Mean ± SE of other - reference over the trials of one cell that both have a value for."""
+    by_id = {s["trial_id"]: s for s in reference}
+    diffs, same = [], 0
+    for s in other:
+        r = by_id.get(s["trial_id"])
+        if r is None or get(s) is None or get(r) is None:
+            continue
+        diffs.append(scale * (get(s) - get(r)))
+        same += get(s) == get(r)
+    m, se, n = mean_se(diffs)
+    if m is None:
+        return "n/a"
+    sign = "+" if m >= 0 else "−"
+    text = f"{sign}{spec % abs(m)}" + ("" if se is None else f" ± {spec % se}")
+    return f"{text} (n={n}, {same} same)"
+
+
 def main(argv):
     labels, dirs = [], []
+    paired = False
     args = list(argv)
     while args:
         a = args.pop(0)
-        if a == "--label":
+        if a == "--paired":
+            paired = True
+        elif a == "--label":
             name, _, d = args.pop(0).partition("=")
             labels.append(name)
             dirs.append(d)
@@ -81,13 +106,20 @@ def main(argv):
                   key=lambda k: (k[0], ["nbvsc", "rvp", "rvp_vpd"].index(k[1])
                                  if k[1] in ("nbvsc", "rvp", "rvp_vpd") else 9, k[1]))
     for title, get, scale, spec in METRICS:
-        print(f"\n**{title}** (mean ± SE, n)\n")
+        if paired:
+            print(f"\n**{title}** ({labels[0]}: mean ± SE, n; the others: mean ± SE of their "
+                  f"difference from {labels[0]}, trial by trial)\n")
+        else:
+            print(f"\n**{title}** (mean ± SE, n)\n")
         print("| scenario | planner | " + " | ".join(labels) + " |")
         print("|---|---|" + "---|" * len(labels))
         for key in keys:
             row = []
-            for cells, _ in runs:
+            for i, (cells, _) in enumerate(runs):
                 trials = cells.get(key, [])
+                if paired and i > 0:
+                    row.append(paired_cell(runs[0][0].get(key, []), trials, get, scale, spec))
+                    continue
                 values = [scale * get(s) for s in trials if get(s) is not None]
                 m, se, n = mean_se(values)
                 mark = " †" if any(clock_limited(s) for s in trials) else ""

@@ -4,7 +4,8 @@ median / max) and peak memory (max), from the runner's status.csv, plus the tota
 invocations.csv, the wall time of the runner invocations that ran them; then, per cell, the
 median per view of each stage's wall time (the `_ms` columns of the trials' views.csv) and their
 share of the trials' wall time, the medians of mapping_ms's parts (the `mapping_*_ms` columns,
-where the trials have them), and each `_ms` column summed over all complete trials.
+where the trials have them, and of each view's completion + refit), and each `_ms` column summed
+over all complete trials.
 
 usage: run-stats.py DIR   (the --out folder of `nbvsc run`)
 """
@@ -117,14 +118,18 @@ def print_stages(out_dir, rows):
     if parted:
         print()
         print("mapping_ms in parts, medians over the cell's views (ms); the rest of mapping_ms is "
-              "the fruit mask, the cloud and the self-filter:")
+              "the fruit mask, the cloud and the self-filter; the last column is the median of "
+              "each view's shape completion in all, completion + refit:")
         print()
         print("| scenario | planner | mapping | " +
-              " | ".join(p[len("mapping_"):-3] for p in MAPPING_PARTS) + " |")
-        print("|---|---|---|" + "---|" * len(MAPPING_PARTS))
+              " | ".join(p[len("mapping_"):-3] for p in MAPPING_PARTS) + " | completion + refit |")
+        print("|---|---|---|" + "---|" * (len(MAPPING_PARTS) + 1))
         for (scenario, planner), cell in parted:
-            medians = ["%.1f" % statistics.median(float(v[c]) for v in cell["views"])
+            views = cell["views"]
+            medians = ["%.1f" % statistics.median(float(v[c]) for v in views)
                        for c in ["mapping_ms"] + MAPPING_PARTS]
+            medians.append("%.1f" % statistics.median(
+                float(v["mapping_completion_ms"]) + float(v["mapping_refit_ms"]) for v in views))
             print("| %s | %s | %s |" % (scenario, planner, " | ".join(medians)))
     print()
     print("Each views.csv column summed over the complete trials (s): " +

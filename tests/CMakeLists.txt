@@ -46,6 +46,10 @@ add_test(NAME lint.include_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint_includ
 add_test(NAME scripts.report_figures
   COMMAND /usr/bin/python3 -m unittest tests/scripts/report_figures_test.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# The side-by-side table of experiments, trial-by-trial differences included (scripts/cell-table.py).
+add_test(NAME scripts.cell_table
+  COMMAND /usr/bin/python3 -m unittest tests/scripts/cell_table_test.py
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # The README's results section is what the committed report gives (scripts/update-readme.py).
 add_test(NAME readme.results_current
   COMMAND /usr/bin/python3 scripts/update-readme.py --check
