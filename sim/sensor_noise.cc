@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "core/common/check.h"
@@ -13,6 +14,13 @@ namespace {
 // A depth value is a measurement when it is a finite, positive number; 0 marks "no measurement" and
 // NaN, inf and negative values are treated the same way.
 bool IsValidDepth(float z) { return std::isfinite(z) && z > 0.0f; }
+
+// std::floor(x) for x > 0 (NaN excluded). Below 2^31 the truncation to an int is the floor and
+// exact, and needs no call: the x86-64 baseline build has no rounding instruction, so std::floor
+// is a call into libm there.
+double FloorOfPositive(double x) {
+  return x < 2147483648.0 ? static_cast<double>(static_cast<std::int32_t>(x)) : std::floor(x);
+}
 
 // Writes `z` as a float depth, or 0 when it is not a valid depth (negative, NaN, inf, or out of
 // float range).
@@ -25,8 +33,10 @@ float ToDepth(double z) {
 
 void ApplyRangeLimits(double min_m, double max_m, DepthImage* depth) {
   NBV_CHECK(depth != nullptr);
+  // Selects rather than branches, so that the loop is vectorised.
   for (float& z : depth->values()) {
-    if (!IsValidDepth(z) || z < min_m || z > max_m) z = 0.0f;
+    const bool keep = IsValidDepth(z) & (z >= min_m) & (z <= max_m);
+    z = keep ? z : 0.0f;
   }
 }
 
@@ -72,20 +82,28 @@ void ApplyProjectorShadow(const ShadowingConfig& config, const Intrinsics& camer
 namespace {
 
 // z <- z + N(0, sigma(z)) on every valid pixel, invalid ones set to 0; one draw per valid pixel,
-// in pixel order, taken kNormalBlock at a time (Rng::NormalParts: the numbers of one Rng::Normal
-// per pixel).
+// in pixel order, taken for kNormalBlock pixels at a time (Rng::NormalParts: the numbers of one
+// Rng::Normal per pixel, however the draws are split into blocks).
 template <typename Sigma>
 void AddNormalDepthNoise(Rng& rng, DepthImage* depth, Sigma&& sigma) {
   constexpr size_t kNormalBlock = 1024;
   std::array<double, kNormalBlock> a, b;
   float* z = depth->data();
   const size_t size = depth->values().size();
-  for (size_t begin = 0; begin < size;) {
-    // The next pixels up to kNormalBlock valid ones: one draw each.
-    size_t end = begin;
+  for (size_t begin = 0; begin < size; begin += kNormalBlock) {
+    const size_t end = std::min(size, begin + kNormalBlock);
     size_t draws = 0;
-    for (; end < size && draws < kNormalBlock; ++end) draws += IsValidDepth(z[end]) ? 1 : 0;
+    for (size_t i = begin; i < end; ++i) draws += IsValidDepth(z[i]) ? 1 : 0;
     rng.NormalParts(draws, a.data(), b.data());
+    if (draws == end - begin) {
+      // Every pixel valid (always so in the paper chain, which fills the holes): draw k is pixel
+      // begin + k.
+      for (size_t k = 0; k < draws; ++k) {
+        const double z0 = z[begin + k];
+        z[begin + k] = ToDepth(z0 + (0.0 + sigma(z0) * a[k] * b[k]));
+      }
+      continue;
+    }
     size_t k = 0;
     for (size_t i = begin; i < end; ++i) {
       if (!IsValidDepth(z[i])) {
@@ -96,7 +114,6 @@ void AddNormalDepthNoise(Rng& rng, DepthImage* depth, Sigma&& sigma) {
       z[i] = ToDepth(z0 + (0.0 + sigma(z0) * a[k] * b[k]));
       ++k;
     }
-    begin = end;
   }
 }
 
@@ -369,20 +386,21 @@ DepthImage PaperChain(const PaperProfileConfig& config, const Intrinsics& camera
   DepthImage depth = ideal_depth;
   ApplyRangeLimits(min_range_m, max_range_m, &depth);
   ApplyShadowIfEnabled(config.shadowing, camera, projector, projector_depth, &depth);
+  // The loops over every pixel select rather than branch, so that they are vectorised.
   const float fill = static_cast<float>(config.invalid_fill_m);
-  for (float& z : depth.values()) {
-    if (!IsValidDepth(z)) z = fill;
-  }
+  for (float& z : depth.values()) z = IsValidDepth(z) ? z : fill;
   ApplySines(config.sines, frame_index, &depth);
   ApplyBlur(config.blur, &depth);
   ApplyGaussianNoise(config.gaussian, rng, &depth);
   for (float& z : depth.values()) {
-    if (!IsValidDepth(z) || z > config.far_limit_m) z = 0.0f;
+    const bool keep = IsValidDepth(z) & !(z > config.far_limit_m);
+    z = keep ? z : 0.0f;
   }
   ApplySaltPepperNoise(config.salt_pepper, rng, &depth);
   if (config.quantize_mm) {
     for (float& z : depth.values()) {
-      if (z > 0.0f) z = static_cast<float>(std::floor(static_cast<double>(z) * 1000.0) / 1000.0);
+      if (z > 0.0f)
+        z = static_cast<float>(FloorOfPositive(static_cast<double>(z) * 1000.0) / 1000.0);
     }
   }
   return depth;
@@ -416,9 +434,7 @@ DepthImage ApplySensorNoise(const NoiseConfig& config, const Intrinsics& camera,
                          : StereoChain(config.stereo, camera, projector, ideal_depth,
                                        projector_depth, min_range_m, max_range_m, rng);
   // Whatever the parameters: 0 or a finite positive depth.
-  for (float& z : depth.values()) {
-    if (!IsValidDepth(z)) z = 0.0f;
-  }
+  for (float& z : depth.values()) z = IsValidDepth(z) ? z : 0.0f;
   return depth;
 }
 

@@ -195,6 +195,41 @@ TEST(GaussianNoiseTest, NonFiniteInputBecomesInvalid) {
   EXPECT_GT(depth.at(3, 0), 0.9f) << "a valid pixel stays valid";
 }
 
+// Every valid pixel gets the next Rng::Normal draw, in pixel order, and an invalid one none and 0:
+// over blocks of valid pixels only, blocks with invalid ones and a short last block (the noise
+// takes its draws for 1024 pixels at a time).
+TEST(GaussianNoiseTest, IsOneNormalDrawPerValidPixelInPixelOrder) {
+  const GaussianNoiseConfig config = GaussianOnly();
+  DepthImage depth(1000, 3, 1, 0.0f);
+  Rng depths(7);
+  for (size_t i = 0; i < depth.values().size(); ++i) {
+    const bool valid = i < 1500 || i % 3 != 0;  // the first 1500 pixels, then two in three
+    depth.values()[i] =
+        valid ? static_cast<float>(depths.Uniform(0.2, 3.0)) : (i % 2 == 0 ? 0.0f : kNaN);
+  }
+  DepthImage expected = depth;
+  Rng reference(8);
+  for (float& z : expected.values()) {
+    if (!(std::isfinite(z) && z > 0.0f)) {
+      z = 0.0f;
+      continue;
+    }
+    const double z0 = z;
+    const double sigma = std::hypot(z0 * config.relative_sigma, config.absolute_sigma_m);
+    const float noisy = static_cast<float>(z0 + reference.Normal(0.0, sigma));
+    z = std::isfinite(noisy) && noisy > 0.0f ? noisy : 0.0f;
+  }
+  Rng rng(8);
+  ApplyGaussianNoise(config, rng, &depth);
+  int differ = 0;
+  for (size_t i = 0; i < depth.values().size(); ++i) {
+    differ += depth.values()[i] != expected.values()[i] ? 1 : 0;
+  }
+  EXPECT_EQ(differ, 0) << differ << " of 3000 pixels differ from one Normal() per valid pixel";
+  EXPECT_EQ(rng.Normal(0.0, 1.0), reference.Normal(0.0, 1.0))
+      << "the noise must leave the generator where one draw per valid pixel does";
+}
+
 // ---------------------------------------------------------------------------------------------
 // Salt and pepper
 
@@ -556,6 +591,37 @@ TEST(SensorNoiseTest, StereoNoiseStaysInsideCameraRange) {
     cut += z == 0.0f ? 1 : 0;
   }
   EXPECT_GT(cut, 0) << "noise past the maximum range must be cut";
+}
+
+// quantize_mm floors every depth to whole millimetres, std::floor(z * 1000) / 1000, near and far
+// (beyond 2^31 mm too), and a depth under 1 mm becomes 0, no measurement.
+TEST(SensorNoiseTest, QuantizationFloorsToWholeMillimetres) {
+  NoiseConfig config = AllOff();
+  config.paper.quantize_mm = true;
+  config.paper.far_limit_m = 1e8;
+  const Intrinsics camera = Intrinsics::FromHorizontalFov(400, 1, 1.0);
+  DepthImage ideal(400, 1, 1, 0.0f);
+  Rng depths(9);
+  for (int u = 0; u < 400; ++u) {
+    ideal.at(u, 0) =
+        static_cast<float>(u < 200 ? depths.Uniform(0.0, 6.0) : depths.Uniform(1e6, 1e7));
+  }
+  ideal.at(0, 0) = 1.0f;
+  ideal.at(1, 0) = 0.0015f;
+  ideal.at(2, 0) = 0.0004f;
+  ideal.at(3, 0) = 2147483.5f;   // 2147483500 mm, just under 2^31
+  ideal.at(4, 0) = 2147483.75f;  // 2147483750 mm, just over
+  Rng rng(10);
+  const DepthImage out =
+      ApplySensorNoise(config, camera, camera, ideal, nullptr, 1e-4, 1e8, 0, rng);
+  EXPECT_EQ(out.at(0, 0), 1.0f);
+  EXPECT_EQ(out.at(1, 0), 0.001f);
+  EXPECT_EQ(out.at(2, 0), 0.0f) << "under a millimetre: no measurement";
+  for (int u = 0; u < 400; ++u) {
+    const double z = ideal.at(u, 0);
+    const float floored = static_cast<float>(std::floor(z * 1000.0) / 1000.0);
+    EXPECT_EQ(out.at(u, 0), floored > 0.0f ? floored : 0.0f) << "pixel " << u << ": " << z << " m";
+  }
 }
 
 // The paper chain cuts at its own far limit (the baseline's 5 m), not at the camera range.
