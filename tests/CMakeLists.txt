@@ -50,6 +50,10 @@ add_test(NAME scripts.report_figures
 add_test(NAME scripts.cell_table
   COMMAND /usr/bin/python3 -m unittest tests/scripts/cell_table_test.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# The per-cell stage table of an experiment's run (scripts/run-stats.py).
+add_test(NAME scripts.run_stats
+  COMMAND /usr/bin/python3 -m unittest tests/scripts/run_stats_test.py
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # The README's results section is what the committed report gives (scripts/update-readme.py).
 add_test(NAME readme.results_current
   COMMAND /usr/bin/python3 scripts/update-readme.py --check
