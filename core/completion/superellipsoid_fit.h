@@ -35,8 +35,11 @@ struct FitConfig {
   // clamped onto the bounds, still Levenberg-Marquardt, and the active-set fits are ~2x faster.
   // Well-posed fits do not care (the scenario-1 ring: no detected volume moves by 0.1 %), but
   // fits of ill-posed clusters (two merged fruits, a sliver) do: in trials, clamped steps grew
-  // such fits to 1191 ml instead of 744 ml and 1398 ml instead of 249 ml, which moved mean
-  // volume accuracy by 12-27 points. Off is for speed studies, not for baseline comparisons.
+  // such fits to 1191 ml instead of 744 ml and 1398 ml instead of 249 ml, which moved those
+  // trials' mean volume accuracy by 12-27 points. Over the whole paper protocol the cells' means
+  // moved by -2.4 to +2.6 points and completion took 28 % less time
+  // (experiments/speed_clamped_steps.yaml, docs/performance.md). Off is for speed studies, not
+  // for baseline comparisons.
   bool projected_line_search = true;
   // dense_normal_cholesky (the default) solves each step's normal equations, as the baseline
   // did: it left Ceres' default, SPARSE_NORMAL_CHOLESKY wherever Ceres is built with a sparse
