@@ -33,7 +33,9 @@ struct ShapeCompletionConfig {
   double association_distance_m = 0.03;
   // The fit uses at most this many of a cluster's points, an evenly strided subset (0 = all). The
   // fit's cost is linear in the points and a 1000-3000 point TSDF cluster is oversampled for 12
-  // parameters; normals, centre estimate and missing surfaces always use every point.
+  // parameters; normals, centre estimate and missing surfaces always use every point. With 500
+  // on the paper protocol, completion took 37 % less time and the cells' mean volume accuracy
+  // moved by -0.2 to +2.7 points (experiments/speed_fit_subset.yaml, docs/performance.md).
   int max_fit_points = 0;
   // true: a shape whose cluster is point for point the one of its last fit, and whose last fit
   // converged, keeps that fit instead of being refitted. Normals, centre estimate and prior are
@@ -45,7 +47,12 @@ struct ShapeCompletionConfig {
   // clusters) creep from view to view: in scenario 1's RVP+VPD trial, whose views do not depend
   // on fits, keeping fits turned one merged fit's 744 ml into 1094 ml and the trial's mean volume
   // accuracy from 69.1 % into 59.4 %. So the default, false, refits every due shape, as the
-  // paper does; true is for speed studies.
+  // paper does; true is for speed studies. Since then the default takes the stored result of an
+  // unchanged cluster itself when fits start cold (`repeated_fits`: fitting again gives it), so
+  // true saves work only with warm_start. A kept fit keeps the plan length it was made at, so an
+  // inactive shape stays due and is refitted as soon as its cluster changes: on the paper
+  // protocol with cold starts, true took 7 % more completion time
+  // (experiments/speed_reuse_fits.yaml, docs/performance.md).
   bool reuse_unchanged_fits = false;
   // Start each fit of a shape from its previous fit as well (true), not only from the fixed start
   // shape (a = b = c = 0.05 m, e1 = e2 = 0.5, centre at the estimate) as the baseline matcher
