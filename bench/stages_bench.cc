@@ -21,6 +21,7 @@
 
 #include "bench/view_ring.h"
 #include "core/common/eigen_blocking.h"
+#include "core/common/radix_sort.h"
 #include "core/common/rng.h"
 #include "core/completion/shape_tracker.h"
 #include "core/geometry/point_cloud.h"
@@ -256,6 +257,36 @@ void BM_OccupancyInsert(benchmark::State& state) {
   state.counters["new_cells"] = static_cast<double>(summary.num_new_cells);
 }
 BENCHMARK(BM_OccupancyInsert)->Unit(benchmark::kMillisecond);
+
+// The insertion's sort of its update words (RadixSort48 of 48-bit Morton codes above 2 kind
+// bits), on synthetic words of the benchmark frame's size: 1.4 million cells drawn uniformly from a
+// 6 x 6 x 3 m box of 1 cm keys around the key space's centre, as a trial's box straddles it. The
+// words are copied back before each sort with the timer paused. Needs no scene.
+void BM_RadixSortUpdateWords(benchmark::State& state) {
+  const auto spread = [](std::uint64_t v) {
+    std::uint64_t r = 0;
+    for (int bit = 0; bit < 16; ++bit) r |= (v >> bit & 1) << (3 * bit);
+    return r;
+  };
+  nbv::Rng rng(1);
+  std::vector<std::uint64_t> words;
+  for (int i = 0; i < 1400000; ++i) {
+    const std::uint64_t x = 32768 - 300 + rng.UniformIndex(600);
+    const std::uint64_t y = 32768 - 300 + rng.UniformIndex(600);
+    const std::uint64_t z = 32768 - 150 + rng.UniformIndex(300);
+    words.push_back((spread(x) | spread(y) << 1 | spread(z) << 2) << 2 | rng.UniformIndex(4));
+  }
+  std::vector<std::uint64_t> sorted, scratch;
+  for (auto _ : state) {
+    state.PauseTiming();
+    sorted = words;
+    state.ResumeTiming();
+    nbv::RadixSort48(&sorted, &scratch, 2);
+    benchmark::DoNotOptimize(sorted.data());
+  }
+  state.counters["words"] = static_cast<double>(words.size());
+}
+BENCHMARK(BM_RadixSortUpdateWords)->Unit(benchmark::kMillisecond);
 
 // The motion planner's obstacles after the recorded views, built as a trial builds them after
 // each view (its obstacles_ms): the map's occupied cells, the map collision checker over them

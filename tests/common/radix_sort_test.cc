@@ -40,6 +40,35 @@ TEST(RadixSort48Test, SortsStablyByTheFieldAsAComparisonSortDoes) {
   }
 }
 
+// Fields whose digits (12 bits each) are partly the same in every word (a sort that skips such
+// passes must still give the stable order): the high digits (fields below 2^12), the low digits
+// (multiples of 2^24), a middle digit shared by all; and a middle digit shared by all but every
+// seventh word.
+TEST(RadixSort48Test, DigitsSharedByEveryWordLeaveTheSameOrder) {
+  const std::uint64_t shared = 0x5a5ull << 12;  // digit 1 is 0x5a5
+  const std::uint64_t shapes[] = {0xfffull, 0xfffull << 24, 0xfff000fffull << 12 | 0xfff};
+  for (int c = 0; c < 4; ++c) {
+    std::vector<std::uint64_t> words = RandomWords(2, 5000);
+    for (size_t i = 0; i < words.size(); ++i) {
+      const std::uint64_t w = words[i];
+      std::uint64_t field = w >> 2 & kField;
+      if (c < 3) {
+        field = (field & shapes[c]) | (shared & ~shapes[c] & kField);
+      } else {
+        field = (field & ~(0xfffull << 12)) | (i % 7 == 0 ? 0x123ull << 12 : shared);
+      }
+      words[i] = (w & ~(kField << 2)) | field << 2;
+    }
+    std::vector<std::uint64_t> expected = words;
+    std::stable_sort(expected.begin(), expected.end(), [](std::uint64_t a, std::uint64_t b) {
+      return ((a >> 2) & kField) < ((b >> 2) & kField);
+    });
+    std::vector<std::uint64_t> scratch;
+    RadixSort48(&words, &scratch, 2);
+    EXPECT_EQ(words, expected) << "case " << c;
+  }
+}
+
 TEST(RadixSort48Test, EmptyAndSingleWordsAreSorted) {
   std::vector<std::uint64_t> empty, scratch;
   RadixSort48(&empty, &scratch, 0);
