@@ -30,21 +30,69 @@ uint64_t Key(int64_t x, int64_t y, int64_t z) {
          static_cast<uint64_t>(z);
 }
 
+// The (key, index) pairs of `keys` (one per index) in ascending order, as std::sort of the pairs
+// gives them. When the cells span fewer than 2^16 along each axis, the keys relative to the
+// lowest cell fit in 48 bits, and a stable LSD radix sort of the indices by them (four passes of
+// 12 bits, each skipped when all keys share its digit) gives that order from the indices' own;
+// otherwise std::sort.
+std::vector<std::pair<uint64_t, uint32_t>> SortedByKey(const std::vector<uint64_t>& keys) {
+  const size_t n = keys.size();
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
+  constexpr uint64_t kField = (uint64_t{1} << kBits) - 1;
+  uint64_t lo[3] = {kField, kField, kField}, hi[3] = {0, 0, 0};
+  for (const uint64_t k : keys) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const uint64_t c = k >> (kBits * (2 - axis)) & kField;
+      lo[axis] = std::min(lo[axis], c);
+      hi[axis] = std::max(hi[axis], c);
+    }
+  }
+  bool fits = n > 0;
+  for (int axis = 0; axis < 3 && fits; ++axis) fits = hi[axis] - lo[axis] < (uint64_t{1} << 16);
+  if (!fits) {
+    for (size_t i = 0; i < n; ++i) keyed[i] = {keys[i], static_cast<uint32_t>(i)};
+    std::sort(keyed.begin(), keyed.end());
+    return keyed;
+  }
+  std::vector<uint64_t> relative(n);
+  for (size_t i = 0; i < n; ++i) {
+    const uint64_t k = keys[i];
+    relative[i] = ((k >> (2 * kBits) & kField) - lo[0]) << 32 |
+                  ((k >> kBits & kField) - lo[1]) << 16 | ((k & kField) - lo[2]);
+  }
+  std::vector<uint32_t> order(n), next(n);
+  for (size_t i = 0; i < n; ++i) order[i] = static_cast<uint32_t>(i);
+  constexpr int kDigitBits = 12;
+  constexpr uint64_t kDigit = (uint64_t{1} << kDigitBits) - 1;
+  std::vector<uint32_t> counts(size_t{1} << kDigitBits);
+  for (int pass = 0; pass < 4; ++pass) {
+    const int shift = pass * kDigitBits;
+    std::fill(counts.begin(), counts.end(), 0);
+    for (const uint32_t i : order) ++counts[relative[i] >> shift & kDigit];
+    if (counts[relative[order[0]] >> shift & kDigit] == n) continue;  // one digit: order stays
+    uint32_t sum = 0;
+    for (uint32_t& c : counts) sum += std::exchange(c, sum);
+    for (const uint32_t i : order) next[counts[relative[i] >> shift & kDigit]++] = i;
+    order.swap(next);
+  }
+  for (size_t k = 0; k < n; ++k) keyed[k] = {keys[order[k]], order[k]};
+  return keyed;
+}
+
 }  // namespace
 
 RadiusGrid::RadiusGrid(const std::vector<Eigen::Vector3d>& points, double radius)
     : radius_(radius), squared_radius_(radius * radius), inverse_cell_(1.0 / radius) {
   NBV_CHECK_MSG(radius > 0.0 && std::isfinite(radius), "RadiusGrid radius must be finite and > 0");
   NBV_CHECK_MSG(points.size() < std::numeric_limits<uint32_t>::max(), "too many points");
-  std::vector<std::pair<uint64_t, uint32_t>> keyed(points.size());
+  std::vector<uint64_t> keys(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d& p = points[i];
     NBV_CHECK_MSG(p.allFinite(), "RadiusGrid points must be finite");
-    keyed[i] = {Key(CellCoordinate(p.x(), inverse_cell_), CellCoordinate(p.y(), inverse_cell_),
-                    CellCoordinate(p.z(), inverse_cell_)),
-                static_cast<uint32_t>(i)};
+    keys[i] = Key(CellCoordinate(p.x(), inverse_cell_), CellCoordinate(p.y(), inverse_cell_),
+                  CellCoordinate(p.z(), inverse_cell_));
   }
-  std::sort(keyed.begin(), keyed.end());
+  const std::vector<std::pair<uint64_t, uint32_t>> keyed = SortedByKey(keys);
 
   const size_t n = keyed.size();
   sorted_points_.resize(n);

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -49,6 +51,56 @@ TEST(RadiusGridTest, NeighboursAgreeWithBruteForceOnAClusteredCloud) {
     grid.Neighbours(i, &found);
     ASSERT_EQ(Sorted(found), BruteForce(points, i, radius)) << "point " << i;
   }
+}
+
+// Neighbours come by cell (lexicographic in the cells' x, y, z) and by index within a cell, as
+// documented: the grid's sorted order. Three clouds: a compact one; a flat one whose points share
+// their z cell; and one whose cells span more than 2^16 along x, which the grid sorts another way.
+TEST(RadiusGridTest, NeighboursComeByCellThenByIndex) {
+  Rng rng(9);
+  const double radius = 0.01;
+  std::vector<std::vector<Eigen::Vector3d>> clouds(3);
+  for (int i = 0; i < 1500; ++i) {
+    clouds[0].emplace_back(rng.Uniform(-0.05, 0.05), rng.Uniform(-0.05, 0.05),
+                           rng.Uniform(-0.05, 0.05));
+    clouds[1].emplace_back(rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1), 0.0051);
+    // Clumps 10 m apart along x, over 4 km: 400 000 cells across.
+    const double clump_x = -20.0 + 10.0 * static_cast<double>(rng.UniformIndex(400));
+    clouds[2].emplace_back(clump_x + rng.Uniform(0.0, 0.02), rng.Uniform(0.0, 0.02),
+                           rng.Uniform(0.0, 0.02));
+  }
+  for (size_t c = 0; c < clouds.size(); ++c) {
+    const std::vector<Eigen::Vector3d>& points = clouds[c];
+    const RadiusGrid grid(points, radius);
+    const auto cell = [&](size_t j) {
+      return std::make_tuple(std::floor(points[j].x() / radius), std::floor(points[j].y() / radius),
+                             std::floor(points[j].z() / radius), j);
+    };
+    std::vector<size_t> found;
+    for (size_t i = 0; i < points.size(); ++i) {
+      grid.Neighbours(i, &found);
+      std::vector<size_t> expected = BruteForce(points, i, radius);
+      std::sort(expected.begin(), expected.end(),
+                [&](size_t a, size_t b) { return cell(a) < cell(b); });
+      ASSERT_EQ(found, expected) << "cloud " << c << ", point " << i;
+    }
+  }
+}
+
+// A line of points 6 mm apart over 840 m, across 84 000 cells of 1 cm (more than 2^16, which the
+// grid sorts another way than smaller spans): each point links to the next one only.
+TEST(RadiusGridTest, ForEachPairFindsTheNeighboursOfAVeryLongLine) {
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 140000; ++i) points.emplace_back(-420.0 + 0.006 * i, 0.3, -0.2);
+  const RadiusGrid grid(points, 0.01);
+  size_t pairs = 0;
+  bool consecutive = true;
+  grid.ForEachPair([&](size_t a, size_t b) {
+    ++pairs;
+    consecutive = consecutive && (a + 1 == b || b + 1 == a);
+  });
+  EXPECT_EQ(pairs, points.size() - 1) << "one pair per consecutive two points";
+  EXPECT_TRUE(consecutive) << "only consecutive points are closer than 1 cm";
 }
 
 TEST(RadiusGridTest, ForEachPairVisitsEveryNeighbourPairOnce) {
