@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/common/check.h"
+#include "core/common/radix_sort.h"
 
 namespace nbv {
 namespace {
@@ -30,53 +31,38 @@ uint64_t Key(int64_t x, int64_t y, int64_t z) {
          static_cast<uint64_t>(z);
 }
 
-// The (key, index) pairs of `keys` (one per index) in ascending order, as std::sort of the pairs
-// gives them. When the cells span fewer than 2^16 along each axis, the keys relative to the
-// lowest cell fit in 48 bits, and a stable LSD radix sort of the indices by them (four passes of
-// 12 bits, each skipped when all keys share its digit) gives that order from the indices' own;
-// otherwise std::sort.
-std::vector<std::pair<uint64_t, uint32_t>> SortedByKey(const std::vector<uint64_t>& keys) {
-  const size_t n = keys.size();
-  std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
+// Sorts the (key, index) pairs, given in index order, ascending, as std::sort does. For many
+// points whose cells span fewer than 2^16 along each axis, the keys relative to the lowest cell fit
+// in 48 bits, and the indices' stable order by them (RadixOrder48) is that order; otherwise (and
+// below a few thousand points, where the radix passes' 4096 counts each cost more) std::sort.
+void SortByKey(std::vector<std::pair<uint64_t, uint32_t>>* keyed) {
+  constexpr size_t kRadixMinPoints = 8192;
+  const size_t n = keyed->size();
   constexpr uint64_t kField = (uint64_t{1} << kBits) - 1;
   uint64_t lo[3] = {kField, kField, kField}, hi[3] = {0, 0, 0};
-  for (const uint64_t k : keys) {
+  bool fits = n >= kRadixMinPoints;
+  for (size_t i = 0; i < n && fits; ++i) {
     for (int axis = 0; axis < 3; ++axis) {
-      const uint64_t c = k >> (kBits * (2 - axis)) & kField;
+      const uint64_t c = (*keyed)[i].first >> (kBits * (2 - axis)) & kField;
       lo[axis] = std::min(lo[axis], c);
       hi[axis] = std::max(hi[axis], c);
     }
   }
-  bool fits = n > 0;
   for (int axis = 0; axis < 3 && fits; ++axis) fits = hi[axis] - lo[axis] < (uint64_t{1} << 16);
   if (!fits) {
-    for (size_t i = 0; i < n; ++i) keyed[i] = {keys[i], static_cast<uint32_t>(i)};
-    std::sort(keyed.begin(), keyed.end());
-    return keyed;
+    std::sort(keyed->begin(), keyed->end());
+    return;
   }
   std::vector<uint64_t> relative(n);
   for (size_t i = 0; i < n; ++i) {
-    const uint64_t k = keys[i];
+    const uint64_t k = (*keyed)[i].first;
     relative[i] = ((k >> (2 * kBits) & kField) - lo[0]) << 32 |
                   ((k >> kBits & kField) - lo[1]) << 16 | ((k & kField) - lo[2]);
   }
-  std::vector<uint32_t> order(n), next(n);
-  for (size_t i = 0; i < n; ++i) order[i] = static_cast<uint32_t>(i);
-  constexpr int kDigitBits = 12;
-  constexpr uint64_t kDigit = (uint64_t{1} << kDigitBits) - 1;
-  std::vector<uint32_t> counts(size_t{1} << kDigitBits);
-  for (int pass = 0; pass < 4; ++pass) {
-    const int shift = pass * kDigitBits;
-    std::fill(counts.begin(), counts.end(), 0);
-    for (const uint32_t i : order) ++counts[relative[i] >> shift & kDigit];
-    if (counts[relative[order[0]] >> shift & kDigit] == n) continue;  // one digit: order stays
-    uint32_t sum = 0;
-    for (uint32_t& c : counts) sum += std::exchange(c, sum);
-    for (const uint32_t i : order) next[counts[relative[i] >> shift & kDigit]++] = i;
-    order.swap(next);
-  }
-  for (size_t k = 0; k < n; ++k) keyed[k] = {keys[order[k]], order[k]};
-  return keyed;
+  const std::vector<uint32_t> order = RadixOrder48(relative);
+  std::vector<std::pair<uint64_t, uint32_t>> sorted(n);
+  for (size_t k = 0; k < n; ++k) sorted[k] = (*keyed)[order[k]];
+  keyed->swap(sorted);
 }
 
 }  // namespace
@@ -85,14 +71,15 @@ RadiusGrid::RadiusGrid(const std::vector<Eigen::Vector3d>& points, double radius
     : radius_(radius), squared_radius_(radius * radius), inverse_cell_(1.0 / radius) {
   NBV_CHECK_MSG(radius > 0.0 && std::isfinite(radius), "RadiusGrid radius must be finite and > 0");
   NBV_CHECK_MSG(points.size() < std::numeric_limits<uint32_t>::max(), "too many points");
-  std::vector<uint64_t> keys(points.size());
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d& p = points[i];
     NBV_CHECK_MSG(p.allFinite(), "RadiusGrid points must be finite");
-    keys[i] = Key(CellCoordinate(p.x(), inverse_cell_), CellCoordinate(p.y(), inverse_cell_),
-                  CellCoordinate(p.z(), inverse_cell_));
+    keyed[i] = {Key(CellCoordinate(p.x(), inverse_cell_), CellCoordinate(p.y(), inverse_cell_),
+                    CellCoordinate(p.z(), inverse_cell_)),
+                static_cast<uint32_t>(i)};
   }
-  const std::vector<std::pair<uint64_t, uint32_t>> keyed = SortedByKey(keys);
+  SortByKey(&keyed);
 
   const size_t n = keyed.size();
   sorted_points_.resize(n);

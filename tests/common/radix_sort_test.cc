@@ -69,6 +69,22 @@ TEST(RadixSort48Test, DigitsSharedByEveryWordLeaveTheSameOrder) {
   }
 }
 
+// RadixOrder48 is std::stable_sort of the indices by key: with ties, with keys that share their
+// high digits (passes skipped) and with keys that use all 48 bits.
+TEST(RadixOrder48Test, IsTheStableOrderOfTheIndicesByKey) {
+  Rng rng(11);
+  for (const std::uint64_t range : {std::uint64_t{300}, std::uint64_t{1} << 20, kField + 1}) {
+    std::vector<std::uint64_t> keys;
+    for (int i = 0; i < 4000; ++i) keys.push_back(rng.NextU64() % range);
+    std::vector<std::uint32_t> expected(keys.size());
+    for (size_t i = 0; i < keys.size(); ++i) expected[i] = static_cast<std::uint32_t>(i);
+    std::stable_sort(expected.begin(), expected.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+    EXPECT_EQ(RadixOrder48(keys), expected) << "keys below " << range;
+  }
+  EXPECT_TRUE(RadixOrder48({}).empty());
+}
+
 TEST(RadixSort48Test, EmptyAndSingleWordsAreSorted) {
   std::vector<std::uint64_t> empty, scratch;
   RadixSort48(&empty, &scratch, 0);

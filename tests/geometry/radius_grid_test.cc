@@ -54,16 +54,16 @@ TEST(RadiusGridTest, NeighboursAgreeWithBruteForceOnAClusteredCloud) {
 }
 
 // Neighbours come by cell (lexicographic in the cells' x, y, z) and by index within a cell, as
-// documented: the grid's sorted order. Three clouds: a compact one; a flat one whose points share
-// their z cell; and one whose cells span more than 2^16 along x, which the grid sorts another way.
+// documented: the grid's sorted order. Three clouds of 9000 points (the grid sorts clouds of
+// 8192 points or more another way): a compact one; a flat one whose points share their z cell;
+// and one whose cells span more than 2^16 along x. Every 30th point's neighbours are checked.
 TEST(RadiusGridTest, NeighboursComeByCellThenByIndex) {
   Rng rng(9);
   const double radius = 0.01;
   std::vector<std::vector<Eigen::Vector3d>> clouds(3);
-  for (int i = 0; i < 1500; ++i) {
-    clouds[0].emplace_back(rng.Uniform(-0.05, 0.05), rng.Uniform(-0.05, 0.05),
-                           rng.Uniform(-0.05, 0.05));
-    clouds[1].emplace_back(rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1), 0.0051);
+  for (int i = 0; i < 9000; ++i) {
+    clouds[0].emplace_back(rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1));
+    clouds[1].emplace_back(rng.Uniform(-0.3, 0.3), rng.Uniform(-0.3, 0.3), 0.0051);
     // Clumps 10 m apart along x, over 4 km: 400 000 cells across.
     const double clump_x = -20.0 + 10.0 * static_cast<double>(rng.UniformIndex(400));
     clouds[2].emplace_back(clump_x + rng.Uniform(0.0, 0.02), rng.Uniform(0.0, 0.02),
@@ -77,13 +77,16 @@ TEST(RadiusGridTest, NeighboursComeByCellThenByIndex) {
                              std::floor(points[j].z() / radius), j);
     };
     std::vector<size_t> found;
-    for (size_t i = 0; i < points.size(); ++i) {
+    size_t others = 0;
+    for (size_t i = 0; i < points.size(); i += 30) {
       grid.Neighbours(i, &found);
       std::vector<size_t> expected = BruteForce(points, i, radius);
       std::sort(expected.begin(), expected.end(),
                 [&](size_t a, size_t b) { return cell(a) < cell(b); });
       ASSERT_EQ(found, expected) << "cloud " << c << ", point " << i;
+      others += expected.size() - 1;
     }
+    EXPECT_GT(others, 600u) << "test geometry: cloud " << c << " must have neighbours to order";
   }
 }
 
