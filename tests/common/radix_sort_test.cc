@@ -70,17 +70,27 @@ TEST(RadixSort48Test, DigitsSharedByEveryWordLeaveTheSameOrder) {
 }
 
 // RadixOrder48 is std::stable_sort of the indices by key: with ties, with keys that share their
-// high digits (passes skipped) and with keys that use all 48 bits.
+// high digits (passes skipped), with keys that use all 48 bits, and with a digit that every key
+// but each seventh shares, under a digit with many ties (a pass that must not be skipped).
 TEST(RadixOrder48Test, IsTheStableOrderOfTheIndicesByKey) {
   Rng rng(11);
+  std::vector<std::vector<std::uint64_t>> cases;
   for (const std::uint64_t range : {std::uint64_t{300}, std::uint64_t{1} << 20, kField + 1}) {
-    std::vector<std::uint64_t> keys;
-    for (int i = 0; i < 4000; ++i) keys.push_back(rng.NextU64() % range);
+    cases.emplace_back();
+    for (int i = 0; i < 4000; ++i) cases.back().push_back(rng.NextU64() % range);
+  }
+  cases.emplace_back();
+  for (int i = 0; i < 4000; ++i) {
+    const std::uint64_t digit1 = i % 7 == 3 ? 0x123 : 0x5a5;
+    cases.back().push_back(rng.UniformIndex(4) << 24 | digit1 << 12 | rng.UniformIndex(4096));
+  }
+  for (size_t c = 0; c < cases.size(); ++c) {
+    const std::vector<std::uint64_t>& keys = cases[c];
     std::vector<std::uint32_t> expected(keys.size());
     for (size_t i = 0; i < keys.size(); ++i) expected[i] = static_cast<std::uint32_t>(i);
     std::stable_sort(expected.begin(), expected.end(),
                      [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
-    EXPECT_EQ(RadixOrder48(keys), expected) << "keys below " << range;
+    EXPECT_EQ(RadixOrder48(keys), expected) << "case " << c;
   }
   EXPECT_TRUE(RadixOrder48({}).empty());
 }
