@@ -90,6 +90,11 @@ void AddNormalDepthNoise(Rng& rng, DepthImage* depth, Sigma&& sigma) {
   std::array<double, kNormalBlock> a, b;
   float* z = depth->data();
   const size_t size = depth->values().size();
+  // Pixel i with draw k: what z + Normal(0, sigma(z)) gives.
+  const auto add_draw = [&](size_t i, size_t k) {
+    const double z0 = z[i];
+    z[i] = ToDepth(z0 + (0.0 + sigma(z0) * a[k] * b[k]));
+  };
   for (size_t begin = 0; begin < size; begin += kNormalBlock) {
     const size_t end = std::min(size, begin + kNormalBlock);
     size_t draws = 0;
@@ -97,22 +102,17 @@ void AddNormalDepthNoise(Rng& rng, DepthImage* depth, Sigma&& sigma) {
     rng.NormalParts(draws, a.data(), b.data());
     if (draws == end - begin) {
       // Every pixel valid (always so in the paper chain, which fills the holes): draw k is pixel
-      // begin + k.
-      for (size_t k = 0; k < draws; ++k) {
-        const double z0 = z[begin + k];
-        z[begin + k] = ToDepth(z0 + (0.0 + sigma(z0) * a[k] * b[k]));
-      }
+      // begin + k, and no pixel needs its test again.
+      for (size_t k = 0; k < draws; ++k) add_draw(begin + k, k);
       continue;
     }
     size_t k = 0;
     for (size_t i = begin; i < end; ++i) {
-      if (!IsValidDepth(z[i])) {
+      if (IsValidDepth(z[i])) {
+        add_draw(i, k++);
+      } else {
         z[i] = 0.0f;
-        continue;
       }
-      const double z0 = z[i];
-      z[i] = ToDepth(z0 + (0.0 + sigma(z0) * a[k] * b[k]));
-      ++k;
     }
   }
 }
