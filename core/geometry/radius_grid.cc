@@ -31,6 +31,11 @@ uint64_t Key(int64_t x, int64_t y, int64_t z) {
          static_cast<uint64_t>(z);
 }
 
+// The cell coordinate along `axis` (0: x, 1: y, 2: z) of a Key.
+uint64_t KeyCoordinate(uint64_t key, int axis) {
+  return key >> (kBits * (2 - axis)) & ((uint64_t{1} << kBits) - 1);
+}
+
 // Sorts the (key, index) pairs, given in index order, ascending, as std::sort does. For many
 // points whose cells span fewer than 2^16 along each axis, the keys relative to the lowest cell fit
 // in 48 bits, and the indices' stable order by them (RadixOrder48) is that order; otherwise (and
@@ -38,12 +43,11 @@ uint64_t Key(int64_t x, int64_t y, int64_t z) {
 void SortByKey(std::vector<std::pair<uint64_t, uint32_t>>* keyed) {
   constexpr size_t kRadixMinPoints = 8192;
   const size_t n = keyed->size();
-  constexpr uint64_t kField = (uint64_t{1} << kBits) - 1;
-  uint64_t lo[3] = {kField, kField, kField}, hi[3] = {0, 0, 0};
+  uint64_t lo[3] = {kMax, kMax, kMax}, hi[3] = {0, 0, 0};
   bool fits = n >= kRadixMinPoints;
   for (size_t i = 0; i < n && fits; ++i) {
     for (int axis = 0; axis < 3; ++axis) {
-      const uint64_t c = (*keyed)[i].first >> (kBits * (2 - axis)) & kField;
+      const uint64_t c = KeyCoordinate((*keyed)[i].first, axis);
       lo[axis] = std::min(lo[axis], c);
       hi[axis] = std::max(hi[axis], c);
     }
@@ -56,8 +60,8 @@ void SortByKey(std::vector<std::pair<uint64_t, uint32_t>>* keyed) {
   std::vector<uint64_t> relative(n);
   for (size_t i = 0; i < n; ++i) {
     const uint64_t k = (*keyed)[i].first;
-    relative[i] = ((k >> (2 * kBits) & kField) - lo[0]) << 32 |
-                  ((k >> kBits & kField) - lo[1]) << 16 | ((k & kField) - lo[2]);
+    relative[i] = (KeyCoordinate(k, 0) - lo[0]) << 32 | (KeyCoordinate(k, 1) - lo[1]) << 16 |
+                  (KeyCoordinate(k, 2) - lo[2]);
   }
   const std::vector<uint32_t> order = RadixOrder48(relative);
   std::vector<std::pair<uint64_t, uint32_t>> sorted(n);
