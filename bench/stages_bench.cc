@@ -261,7 +261,8 @@ BENCHMARK(BM_OccupancyInsert)->Unit(benchmark::kMillisecond);
 // The insertion's sort of its update words (RadixSort48 of 48-bit Morton codes above 2 kind
 // bits), on synthetic words of the benchmark frame's size: 1.4 million cells drawn uniformly from a
 // 6 x 6 x 3 m box of 1 cm keys around the key space's centre, as a trial's box straddles it. The
-// words are copied back before each sort with the timer paused. Needs no scene.
+// Morton codes are spread here because core/mapping's own are internal to it (lint_includes.sh).
+// The words are copied back before each sort with the timer paused. Needs no scene.
 void BM_RadixSortUpdateWords(benchmark::State& state) {
   const auto spread = [](std::uint64_t v) {
     std::uint64_t r = 0;
