@@ -33,7 +33,7 @@ float ToDepth(double z) {
 
 void ApplyRangeLimits(double min_m, double max_m, DepthImage* depth) {
   NBV_CHECK(depth != nullptr);
-  // Selects rather than branches, so that the loop is vectorised.
+  // A select rather than a branch per pixel (not vectorised by GCC: floats compared with doubles).
   for (float& z : depth->values()) {
     const bool keep = IsValidDepth(z) & (z >= min_m) & (z <= max_m);
     z = keep ? z : 0.0f;
@@ -386,7 +386,8 @@ DepthImage PaperChain(const PaperProfileConfig& config, const Intrinsics& camera
   DepthImage depth = ideal_depth;
   ApplyRangeLimits(min_range_m, max_range_m, &depth);
   ApplyShadowIfEnabled(config.shadowing, camera, projector, projector_depth, &depth);
-  // The loops over every pixel select rather than branch, so that they are vectorised.
+  // The loops over every pixel select rather than branch: GCC vectorises the hole fill; the far
+  // limit's cut compares floats with a double and stays scalar.
   const float fill = static_cast<float>(config.invalid_fill_m);
   for (float& z : depth.values()) z = IsValidDepth(z) ? z : fill;
   ApplySines(config.sines, frame_index, &depth);
