@@ -14,13 +14,31 @@ namespace nbv::mapping::internal {
 // 48-bit Morton code of a key: bits 3i, 3i + 1, 3i + 2 hold bit i of x, y, z, so the three bits of
 // level i are OctoMap's child index at that level (x -> 1, y -> 2, z -> 4) and sorting by the code
 // lists cells in octree order.
-inline std::uint64_t Spread3(std::uint64_t v) {
+constexpr std::uint64_t Spread3Bits(std::uint64_t v) {
   v &= 0xffff;
   v = (v | (v << 16)) & 0x0000ff0000ffull;
   v = (v | (v << 8)) & 0x00f00f00f00full;
   v = (v | (v << 4)) & 0x0c30c30c30c3ull;
   v = (v | (v << 2)) & 0x249249249249ull;
   return v;
+}
+
+// Spread3Bits of every byte.
+struct Spread3Table {
+  std::uint32_t of_byte[256];
+};
+constexpr Spread3Table MakeSpread3Table() {
+  Spread3Table table{};
+  for (int b = 0; b < 256; ++b) table.of_byte[b] = static_cast<std::uint32_t>(Spread3Bits(b));
+  return table;
+}
+inline constexpr Spread3Table kSpread3Table = MakeSpread3Table();
+
+// Spread3Bits of the low 16 bits, a byte at a time from the table: fewer instructions than the
+// shifts and masks (the insertion makes an update word of every cell it updates).
+constexpr std::uint64_t Spread3(std::uint64_t v) {
+  return std::uint64_t{kSpread3Table.of_byte[v & 0xff]} |
+         std::uint64_t{kSpread3Table.of_byte[(v >> 8) & 0xff]} << 24;
 }
 
 // The inverse of Spread3.
