@@ -142,8 +142,10 @@ struct RayMarks {
   const double dx = r.t_delta[0], dy = r.t_delta[1], dz = r.t_delta[2];
   const double length = r.length;
   // Per axis, the change of the packed key and of the bit index in one step.
+  // The shift is of the unsigned value: a negative step shifted as a signed one is undefined
+  // before C++20. Converting to unsigned first gives the same bits (two's complement).
   auto key_step = [&](int axis) {
-    return static_cast<std::uint64_t>(static_cast<std::int64_t>(r.step[axis]) << (16 * axis));
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(r.step[axis])) << (16 * axis);
   };
   const std::uint64_t kx = key_step(0), ky = key_step(1), kz = key_step(2);
   const std::uint64_t ix = static_cast<std::uint64_t>(r.step[0] * marks->stride[0]);
