@@ -34,8 +34,12 @@ function(nbv_set_warnings target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(NBV_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
-    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    # Undefined behaviour aborts (-fno-sanitize-recover): a report that only prints would leave
+    # the test passing.
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined
+                                             -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined
+                        -fno-sanitize-recover=undefined)
     # Under ASan, Eigen switches to its own offset-pointer aligned allocator. Debian's OMPL (and
     # Ceres) are built without ASan and free Eigen storage with plain free(), so an Eigen
     # template instantiated in our code and freed in theirs is an invalid free. glibc's (and
