@@ -30,12 +30,16 @@ namespace fs = std::filesystem;
 using testing::ReadText;
 using testing::WithoutWallTimes;
 
-// Three short trials of scenario 1, one per planner, without PLYs.
+// Three short trials of scenario 1, one per planner, without PLYs. The path searches' wall-clock
+// safety net is an hour: the tests compare two runs of the experiment, and a search that fails
+// spends its whole check budget, which in a sanitizer build (about 1 ms a check) came to more than
+// the default 60 s, so that the net ended it after fewer checks in one run than in the other.
 std::string WriteTinyExperiment(const std::string& dir) {
   const std::string path = dir + "/tiny.yaml";
   std::ofstream(path) << "name: tiny\nscenarios: [" << NBV_SOURCE_DIR
                       << "/scenarios/scenario1.yaml]\nplanners: [nbvsc, rvp, rvp_vpd]\n"
-                         "seeds: [0]\nbudget_s: 6\noverrides: [write_ply=false]\n";
+                         "seeds: [0]\nbudget_s: 6\n"
+                         "overrides: [write_ply=false, motion.planner.time_limit_s=3600]\n";
   return path;
 }
 
