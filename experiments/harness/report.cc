@@ -47,7 +47,7 @@ struct CellId {
 CellId CellOf(const TrialSpec& spec) { return {spec.scenario, spec.planner, JoinGrid(spec.grid)}; }
 
 // The area under a step curve over [0, budget], divided by the budget.
-double StepArea(const TrialResult& trial, const std::string& metric) {
+double StepArea(const CompletedTrial& trial, const std::string& metric) {
   const double budget = trial.spec.budget_s;
   if (trial.views.empty() || !(budget > 0.0)) return kNaN;
   double area = 0.0;
@@ -63,7 +63,7 @@ double StepArea(const TrialResult& trial, const std::string& metric) {
   return area / budget;
 }
 
-double ShareAt80(const TrialResult& trial) {
+double ShareAt80(const CompletedTrial& trial) {
   int detected = 0, good = 0;
   for (const FruitRecord& f : trial.fruits) {
     if (!f.matched || !f.accuracy_fitted) continue;
@@ -75,7 +75,7 @@ double ShareAt80(const TrialResult& trial) {
 
 // The mean of a per-fruit value over the trial's detected fruits that have it (NaN if none).
 template <typename Get>
-double MeanOverFruits(const TrialResult& trial, Get get) {
+double MeanOverFruits(const CompletedTrial& trial, Get get) {
   double sum = 0.0;
   int n = 0;
   for (const FruitRecord& f : trial.fruits) {
@@ -90,7 +90,7 @@ double MeanOverFruits(const TrialResult& trial, Get get) {
 // --- Aggregation ---
 
 struct Cells {
-  std::map<CellId, std::vector<const TrialResult*>> complete;
+  std::map<CellId, std::vector<const CompletedTrial*>> complete;
   std::map<CellId, int> failed, pending;
   std::vector<std::string> scenarios, planners, grids;  // sorted, distinct
   // The table rows: every (grid point, planner) the manifest has trials of, grid points slowest
@@ -108,7 +108,7 @@ Cells GroupCells(const ExperimentResults& results) {
     planners.insert(id.planner);
     grids.insert(id.grid);
   }
-  for (const TrialResult& t : results.complete) cells.complete[CellOf(t.spec)].push_back(&t);
+  for (const CompletedTrial& t : results.complete) cells.complete[CellOf(t.spec)].push_back(&t);
   for (const TrialSpec& s : results.failed) ++cells.failed[CellOf(s)];
   for (const TrialSpec& s : results.pending) ++cells.pending[CellOf(s)];
   cells.scenarios.assign(scenarios.begin(), scenarios.end());
@@ -129,15 +129,15 @@ Cells GroupCells(const ExperimentResults& results) {
   return cells;
 }
 
-std::vector<double> Values(const std::vector<const TrialResult*>& trials,
+std::vector<double> Values(const std::vector<const CompletedTrial*>& trials,
                            const std::string& metric) {
   std::vector<double> values;
-  for (const TrialResult* t : trials) values.push_back(TrialValue(*t, metric));
+  for (const CompletedTrial* t : trials) values.push_back(TrialValue(*t, metric));
   return values;
 }
 
 CellRow MakeCellRow(const CellId& id, const std::string& metric,
-                    const std::vector<const TrialResult*>& trials) {
+                    const std::vector<const CompletedTrial*>& trials) {
   CellRow row;
   row.scenario = id.scenario;
   row.planner = id.planner;
@@ -162,13 +162,13 @@ CellRow MakeCellRow(const CellId& id, const std::string& metric,
   return row;
 }
 
-FruitCellRow MakeFruitCellRow(const CellId& id, const std::vector<const TrialResult*>& trials) {
+FruitCellRow MakeFruitCellRow(const CellId& id, const std::vector<const CompletedTrial*>& trials) {
   FruitCellRow row;
   row.scenario = id.scenario;
   row.planner = id.planner;
   row.grid = id.grid;
   std::vector<double> fitted, mesh;
-  for (const TrialResult* t : trials) {
+  for (const CompletedTrial* t : trials) {
     for (const FruitRecord& f : t->fruits) {
       if (!f.matched) continue;
       ++row.fruits;
@@ -192,10 +192,10 @@ FruitCellRow MakeFruitCellRow(const CellId& id, const std::vector<const TrialRes
 }
 
 std::vector<CurveRow> MakeCurveRows(const CellId& id,
-                                    const std::vector<const TrialResult*>& trials) {
+                                    const std::vector<const CompletedTrial*>& trials) {
   std::vector<CurveRow> rows;
   double budget = 0.0;
-  for (const TrialResult* t : trials) budget = std::max(budget, t->spec.budget_s);
+  for (const CompletedTrial* t : trials) budget = std::max(budget, t->spec.budget_s);
   const int steps = static_cast<int>(std::floor(budget + 1e-9));
   for (const std::string metric : {"detected", "mean_accuracy_fitted"}) {
     for (int k = 0; k <= steps; ++k) {
@@ -206,7 +206,7 @@ std::vector<CurveRow> MakeCurveRows(const CellId& id,
       row.metric = metric;
       row.t_s = k;
       std::vector<double> values;
-      for (const TrialResult* t : trials) {
+      for (const CompletedTrial* t : trials) {
         if (k > t->spec.budget_s + 1e-9) continue;
         const std::optional<double> v = CurveValueAt(*t, metric, k);
         if (v) values.push_back(*v);
@@ -765,7 +765,7 @@ Meta MakeMeta(const ExperimentResults& results) {
   meta.failed = static_cast<int>(results.failed.size());
   meta.pending = static_cast<int>(results.pending.size());
   std::set<std::string> commits, machines;
-  for (const TrialResult& t : results.complete) {
+  for (const CompletedTrial& t : results.complete) {
     const Provenance& p = t.summary.provenance;
     commits.insert(p.git_revision.substr(0, 7));
     machines.insert(p.cpu_model);
@@ -776,7 +776,7 @@ Meta MakeMeta(const ExperimentResults& results) {
   if (meta.dirty) meta.commit += " (uncommitted changes)";
   // The date of the last trial's summary when no invocation is recorded yet (a running one).
   fs::file_time_type newest = fs::file_time_type::min();
-  for (const TrialResult& t : results.complete) {
+  for (const CompletedTrial& t : results.complete) {
     const fs::path p = fs::path(TrialDir(results.dir, t.spec.id)) / "summary.json";
     std::error_code error;
     const fs::file_time_type when = fs::last_write_time(p, error);
@@ -886,7 +886,7 @@ const MetricDef& ReportMetric(const std::string& name) {
   throw InputError("unknown report metric '" + name + "'");
 }
 
-double TrialValue(const TrialResult& trial, const std::string& metric) {
+double TrialValue(const CompletedTrial& trial, const std::string& metric) {
   const TrialSummary& s = trial.summary;
   const EvaluationMetrics& m = s.metrics;
   if (metric == "volume_accuracy_fitted") return 100.0 * OrNaN(m.mean_accuracy_fitted);
@@ -943,7 +943,7 @@ double TrialValue(const TrialResult& trial, const std::string& metric) {
   throw InputError("unknown report metric '" + metric + "'");
 }
 
-std::optional<double> CurveValueAt(const TrialResult& trial, const std::string& metric,
+std::optional<double> CurveValueAt(const CompletedTrial& trial, const std::string& metric,
                                    double t_s) {
   const ViewRecord* held = nullptr;
   for (const ViewRecord& v : trial.views) {
@@ -994,7 +994,7 @@ ExperimentResults LoadExperimentResults(const std::string& dir) {
     const std::string trial_dir = TrialDir(dir, spec.id);
     const fs::path summary_path = fs::path(trial_dir) / "summary.json";
     if (fs::exists(summary_path)) {
-      TrialResult t;
+      CompletedTrial t;
       t.spec = spec;
       t.summary = config::LoadJsonFile<TrialSummary>(summary_path.string());
       if (t.summary.status == "ok" && t.summary.config_hash == spec.config_hash) {
@@ -1036,7 +1036,7 @@ Report MakeReport(const ExperimentResults& results, const std::vector<PaperValue
     lookup.fruit_cells[id] = report.fruit_cells.back();
     const std::vector<CurveRow> curves = MakeCurveRows(id, trials);
     report.curves.insert(report.curves.end(), curves.begin(), curves.end());
-    for (const TrialResult* t : trials) {
+    for (const CompletedTrial* t : trials) {
       for (const FruitRecord& f : t->fruits) {
         if (!f.matched) continue;
         report.fruit_accuracy.push_back({id.scenario, id.planner, id.grid, t->spec.seed, f.fruit_id,

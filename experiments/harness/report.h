@@ -17,8 +17,9 @@
 
 namespace nbv::harness {
 
-// One complete trial read back.
-struct TrialResult {
+// One complete trial read back. (Not trial.h's TrialResult, what a running trial returns: two
+// classes of one name in this namespace would break the one-definition rule.)
+struct CompletedTrial {
   TrialSpec spec;
   TrialSummary summary;
   std::vector<ViewRecord> views;
@@ -30,7 +31,7 @@ struct TrialResult {
 struct ExperimentResults {
   std::string dir;
   Manifest manifest;
-  std::vector<TrialResult> complete;
+  std::vector<CompletedTrial> complete;
   std::vector<TrialSpec> failed;
   std::vector<TrialSpec> pending;
   std::vector<InvocationRecord> invocations;  // empty when invocations.csv is absent
@@ -62,12 +63,13 @@ std::string MetricCaption(const MetricDef& metric);
 // that detected nothing). Curve areas integrate the trial's views as a step function (each
 // view's value held until the next view, the last one until the budget) over [0, budget] and
 // divide by the budget; an undefined accuracy counts as 0 there.
-double TrialValue(const TrialResult& trial, const std::string& metric);
+double TrialValue(const CompletedTrial& trial, const std::string& metric);
 
 // The value a trial holds at plan length t_s on a curve: that of its last view at or before t_s
 // (views are in plan-length order, the first at 0). metric: "detected" or
 // "mean_accuracy_fitted"; nullopt where the view has none (accuracy before the first detection).
-std::optional<double> CurveValueAt(const TrialResult& trial, const std::string& metric, double t_s);
+std::optional<double> CurveValueAt(const CompletedTrial& trial, const std::string& metric,
+                                   double t_s);
 
 // Holm's step-down adjustment of a family of p-values (same order as given; each <= 1).
 std::vector<double> HolmAdjust(const std::vector<double>& p_values);

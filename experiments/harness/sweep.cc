@@ -152,7 +152,7 @@ SweepReport MakeSweepReport(const ExperimentResults& results, const SweepInfo& i
   for (const CellRow& c : cells) cell_of[{c.metric, c.scenario, c.planner, c.grid}] = &c;
   // The grid points in manifest order, the scenarios in name order, the trials per cell.
   std::vector<std::string> grids, scenarios;
-  std::map<std::tuple<std::string, std::string, std::string>, std::vector<const TrialResult*>>
+  std::map<std::tuple<std::string, std::string, std::string>, std::vector<const CompletedTrial*>>
       trials;
   std::set<std::string> scenario_set;
   for (const TrialSpec& spec : results.manifest.trials) {
@@ -162,7 +162,7 @@ SweepReport MakeSweepReport(const ExperimentResults& results, const SweepInfo& i
     if (std::find(grids.begin(), grids.end(), grid) == grids.end()) grids.push_back(grid);
   }
   scenarios.assign(scenario_set.begin(), scenario_set.end());
-  for (const TrialResult& t : results.complete) {
+  for (const CompletedTrial& t : results.complete) {
     trials[{t.spec.scenario, t.spec.planner, Join(t.spec.grid, ";")}].push_back(&t);
   }
   auto values = [&](const std::string& scenario, const std::string& planner,
@@ -170,7 +170,7 @@ SweepReport MakeSweepReport(const ExperimentResults& results, const SweepInfo& i
     std::vector<double> v;
     const auto it = trials.find({scenario, planner, grid});
     if (it == trials.end()) return v;
-    for (const TrialResult* t : it->second) v.push_back(TrialValue(*t, metric));
+    for (const CompletedTrial* t : it->second) v.push_back(TrialValue(*t, metric));
     return v;
   };
 

@@ -238,7 +238,7 @@ TEST(ReportTest, CurveAreasIntegrateTheSteps) {
   const std::vector<FakeTrial> trials = TwoCells();
   const ExperimentResults results = LoadExperimentResults(WriteExperiment(trials, 1));
   ASSERT_EQ(results.complete.size(), 1u);
-  const TrialResult& t = results.complete[0];  // nbvsc, seed 0
+  const CompletedTrial& t = results.complete[0];  // nbvsc, seed 0
   // Detected: 0 on [0, 2.5), 1 on [2.5, 6), 2 on [6, 10]: (0 + 3.5 + 8) / 10.
   EXPECT_NEAR(TrialValue(t, "detected_area"), 1.15, 1e-12);
   // Accuracy (undefined = 0): 0.5 on [2.5, 6), 0.8 on [6, 10]: (1.75 + 3.2) / 10, in percent.
@@ -519,7 +519,7 @@ TEST(SweepReportTest, EachGridPointIsTestedAgainstThePapersSetting) {
 TEST(SweepReportTest, TheShareVpdDroppedSumsTheViewsAndIsAbsentForRvp) {
   const std::vector<FakeTrial> trials = SweepTrials();
   const ExperimentResults results = LoadExperimentResults(WriteExperiment(trials, trials.size()));
-  for (const TrialResult& t : results.complete) {
+  for (const CompletedTrial& t : results.complete) {
     const double share = TrialValue(t, "vpd_dropped_share");
     if (t.spec.planner == "rvp") {
       EXPECT_TRUE(std::isnan(share)) << "RVP has no VpD";
