@@ -141,12 +141,10 @@ struct RayMarks {
   double tx = r.t_max[0], ty = r.t_max[1], tz = r.t_max[2];
   const double dx = r.t_delta[0], dy = r.t_delta[1], dz = r.t_delta[2];
   const double length = r.length;
-  // Per axis, the change of the packed key and of the bit index in one step.
-  // The shift is of the unsigned value: a negative step shifted as a signed one is undefined
-  // before C++20. Converting to unsigned first gives the same bits (two's complement).
-  auto key_step = [&](int axis) {
-    return static_cast<std::uint64_t>(static_cast<std::int64_t>(r.step[axis])) << (16 * axis);
-  };
+  // Per axis, the change of the packed key and of the bit index in one step. The key step shifts
+  // the step converted to unsigned (-1 becomes all ones): shifting a negative int is undefined
+  // before C++20.
+  auto key_step = [&](int axis) { return static_cast<std::uint64_t>(r.step[axis]) << (16 * axis); };
   const std::uint64_t kx = key_step(0), ky = key_step(1), kz = key_step(2);
   const std::uint64_t ix = static_cast<std::uint64_t>(r.step[0] * marks->stride[0]);
   const std::uint64_t iy = static_cast<std::uint64_t>(r.step[1] * marks->stride[1]);
