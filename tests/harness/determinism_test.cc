@@ -25,6 +25,13 @@ namespace {
 
 using testing::ReadText;
 
+// GCC defines __SANITIZE_ADDRESS__ under -fsanitize=address (the asan preset, NBV_SANITIZE).
+#ifdef __SANITIZE_ADDRESS__
+constexpr bool kSanitizerBuild = true;
+#else
+constexpr bool kSanitizerBuild = false;
+#endif
+
 // CPU-bound child processes competing with this one for the cores, from construction to
 // destruction (which kills them, on every exit path of the test: a failed ASSERT returns, an
 // exception unwinds). Should this process die without unwinding, the children get SIGKILL from
@@ -136,6 +143,11 @@ TrialResult RunGantryTrial(const std::string& dir,
 // change. With the wall clock deciding a search (as a 1 s limit did), the fruitless search ends
 // after fewer checks under load (failed_checks differs) and the trials may part.
 TEST(DeterminismTest, TrialUnderCpuLoadGivesTheSameViewsAsUnloaded) {
+  if (kSanitizerBuild) {
+    GTEST_SKIP() << "the safety net's margin is a claim about an optimised build: under the "
+                    "sanitizers a check takes about 1 ms, so a fruitless search of the default "
+                    "60 000 checks outlasts the 60 s net even unloaded";
+  }
   const std::string plain_dir = testing::MakeTempDir("determinism_plain");
   const std::string loaded_dir = testing::MakeTempDir("determinism_loaded");
   const TrialResult plain = RunGantryTrial(plain_dir, nullptr);
